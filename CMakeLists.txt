@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(sixpack VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+# One ISA setting for every target: Eigen types cross library boundaries, so alignment and
+# vectorisation must agree everywhere.
+option(SIXPACK_NATIVE "Compile for this machine (-march=native)" OFF)
+if(SIXPACK_NATIVE)
+  add_compile_options(-march=native)
+else()
+  add_compile_options(-march=x86-64-v3)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Eigen's own threading measured no faster for our small shapes; we parallelise at a coarser level.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
+
+option(SIXPACK_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SIXPACK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(assimp REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# Debian's SuiteSparse 5 ships neither a CMake config nor a pkg-config file for CHOLMOD.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(sixpack_cholmod INTERFACE)
+target_include_directories(sixpack_cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(sixpack_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+find_package(Open3D REQUIRED)
+
+# sixpack_module(NAME DEPS...): one library per folder, from the folder's .cpp files.
+function(sixpack_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  if(sources)
+    add_library(sixpack_${name} ${sources})
+    target_include_directories(sixpack_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(sixpack_${name} PUBLIC ${ARGN})
+  else()  # header-only so far
+    add_library(sixpack_${name} INTERFACE)
+    target_include_directories(sixpack_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(sixpack_${name} INTERFACE ${ARGN})
+  endif()
+endfunction()
+
+# Each module is one library; dependencies point one way:
+# core <- autograd <- {models, losses}; core <- render <- data; train, eval on top; cli on all.
+add_subdirectory(core)
+add_subdirectory(autograd)
+add_subdirectory(models)
+add_subdirectory(losses)
+add_subdirectory(render)
+add_subdirectory(data)
+add_subdirectory(train)
+add_subdirectory(eval)
+add_subdirectory(cli)
+
+if(SIXPACK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(SIXPACK_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

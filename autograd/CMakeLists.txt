@@ -1,0 +1,1 @@
+sixpack_module(autograd sixpack_core)

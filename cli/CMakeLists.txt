@@ -1,0 +1,5 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(cli_sources)
+  add_executable(sixpack ${cli_sources})
+  target_link_libraries(sixpack PRIVATE sixpack_eval sixpack_train CLI11::CLI11)
+endif()

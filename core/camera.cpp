@@ -1,0 +1,45 @@
+#include "core/camera.h"
+
+#include <fmt/format.h>
+
+#include <sstream>
+#include <vector>
+
+#include "core/errors.h"
+#include "core/io.h"
+
+namespace sixpack::core {
+
+Intrinsics load_intrinsics(const std::string& path) {
+  std::istringstream lines(read_text(path));
+  std::vector<double> v;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(lines, line)) {
+    ++line_no;
+    line = line.substr(0, line.find('#'));
+    std::istringstream in(line);
+    std::string token;
+    while (in >> token) {
+      try {
+        size_t used = 0;
+        v.push_back(std::stod(token, &used));
+        check(used == token.size(), "");
+      } catch (const std::exception&) {
+        fail("{}:{}: '{}' is not a number", path, line_no, token);
+      }
+    }
+  }
+  check(v.size() == 6, "{}: expected 6 numbers 'fx fy cx cy width height', got {}", path, v.size());
+  Intrinsics k{v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5])};
+  check(k.fx > 0 && k.fy > 0 && k.width > 0 && k.height > 0,
+        "{}: focal lengths and image size must be positive", path);
+  return k;
+}
+
+void save_intrinsics(const Intrinsics& k, const std::string& path) {
+  write_text_atomic(path, fmt::format("# fx fy cx cy width height\n{:.9g} {:.9g} {:.9g} {:.9g} {} {}\n",
+                                      k.fx, k.fy, k.cx, k.cy, k.width, k.height));
+}
+
+}  // namespace sixpack::core

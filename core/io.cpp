@@ -1,0 +1,78 @@
+#include "core/io.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "core/errors.h"
+
+namespace sixpack::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+void fsync_path(const fs::path& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) return;  // best effort: some filesystems refuse opening directories
+  ::fsync(fd);
+  ::close(fd);
+}
+
+std::string temp_name(const fs::path& target) {
+  std::random_device rd;
+  return target.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
+}
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  const fs::path target(path);
+  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  const std::string tmp = temp_name(target);
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      check(out.good(), "{}: cannot open for writing: {}", tmp, std::strerror(errno));
+      write(out);
+      out.flush();
+      check(out.good(), "{}: write failed: {}", tmp, std::strerror(errno));
+    }
+    fsync_path(tmp, O_RDONLY);
+    fs::rename(tmp, target);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  fsync_path(target.has_parent_path() ? target.parent_path() : fs::path("."), O_RDONLY | O_DIRECTORY);
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  write_file_atomic(path, [&](std::ostream& out) { out << text; });
+}
+
+void write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes) {
+  write_file_atomic(path, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  });
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  check(in.good(), "{}: cannot open: {}", path, fs::exists(path) ? std::strerror(errno) : "no such file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<uint8_t> read_bytes(const std::string& path) {
+  const std::string text = read_text(path);
+  return {text.begin(), text.end()};
+}
+
+}  // namespace sixpack::core

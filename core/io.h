@@ -1,0 +1,21 @@
+#pragma once
+// Crash-safe file output: write to a temporary name beside the target, fsync, rename, fsync the
+// directory. A reader never sees a half-written file.
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace sixpack::core {
+
+// Calls write(stream) on a temp file, then atomically replaces `path`. Creates parent folders.
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write);
+void write_text_atomic(const std::string& path, const std::string& text);
+void write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes);
+
+// Reads a whole file; a missing or unreadable file is an Error naming it.
+std::string read_text(const std::string& path);
+std::vector<uint8_t> read_bytes(const std::string& path);
+
+}  // namespace sixpack::core

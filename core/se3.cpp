@@ -1,0 +1,103 @@
+#include "core/se3.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "core/errors.h"
+
+namespace sixpack::core {
+
+Pose Pose::from_matrix(const Eigen::Matrix4d& m) {
+  Pose p;
+  p.R = m.topLeftCorner<3, 3>();
+  p.t = m.topRightCorner<3, 1>();
+  return p;
+}
+
+Pose Pose::from_euler(const Eigen::Vector3d& euler_xyz, const Eigen::Vector3d& t) {
+  Pose p;
+  p.R = (Eigen::AngleAxisd(euler_xyz.z(), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(euler_xyz.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(euler_xyz.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
+  p.t = t;
+  return p;
+}
+
+Eigen::Matrix4d Pose::matrix() const {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.topLeftCorner<3, 3>() = R;
+  m.topRightCorner<3, 1>() = t;
+  return m;
+}
+
+Pose Pose::inverse() const {
+  Pose p;
+  p.R = R.transpose();
+  p.t = -(p.R * t);
+  return p;
+}
+
+Pose Pose::operator*(const Pose& other) const {
+  Pose p;
+  p.R = R * other.R;
+  p.t = R * other.t + t;
+  return p;
+}
+
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const double c = std::clamp(((a.transpose() * b).trace() - 1.0) / 2.0, -1.0, 1.0);
+  return std::acos(c);
+}
+
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+Pose parse_pose(const std::string& text, const std::string& what) {
+  std::string cleaned = text;
+  std::replace_if(cleaned.begin(), cleaned.end(), [](char c) { return c == '|' || c == ','; }, ' ');
+  std::istringstream in(cleaned);
+  std::vector<double> v;
+  std::string token;
+  while (in >> token) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(token, &used));
+      check(used == token.size(), "");
+    } catch (const std::exception&) {
+      fail("{}: '{}' is not a number in pose \"{}\"", what, token, text);
+    }
+  }
+  check(v.size() == 12 || v.size() == 16,
+        "{}: a pose needs 12 numbers (R row-major | t) or 16 (4x4), got {}", what, v.size());
+  Pose p;
+  const size_t row = v.size() == 16 ? 4 : 3;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.R(r, c) = v[v.size() == 16 ? r * row + c : r * 3 + c];
+    p.t(r) = v.size() == 16 ? v[r * row + 3] : v[9 + r];
+  }
+  for (double x : v) check(std::isfinite(x), "{}: pose has a non-finite value", what);
+  const double orth = (p.R.transpose() * p.R - Eigen::Matrix3d::Identity()).norm();
+  check(orth < 1e-3 && p.R.determinant() > 0, "{}: pose rotation is not a rotation (|R^T R - I| = {:.3g})",
+        what, orth);
+  p.R = nearest_rotation(p.R);
+  return p;
+}
+
+std::string format_pose(const Pose& pose) {
+  return fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} | {:.9g} {:.9g} {:.9g}",
+                     pose.R(0, 0), pose.R(0, 1), pose.R(0, 2), pose.R(1, 0), pose.R(1, 1),
+                     pose.R(1, 2), pose.R(2, 0), pose.R(2, 1), pose.R(2, 2), pose.t(0), pose.t(1),
+                     pose.t(2));
+}
+
+}  // namespace sixpack::core

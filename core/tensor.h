@@ -1,0 +1,73 @@
+#pragma once
+// Tensor<T>: a contiguous, row-major, owning array of up to 4 dimensions with cheap Eigen views.
+// float trains the network; double runs the gradient checks.
+#include <Eigen/Core>
+#include <cstdint>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace sixpack::core {
+
+using Shape = std::vector<int64_t>;
+
+std::string shape_string(const Shape& shape);  // "[2, 3]"
+int64_t shape_numel(const Shape& shape);
+
+template <typename T>
+class Tensor {
+ public:
+  using Scalar = T;
+  using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using MatrixMap = Eigen::Map<Matrix>;
+  using ConstMatrixMap = Eigen::Map<const Matrix>;
+  using ArrayMap = Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>>;
+  using ConstArrayMap = Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>>;
+
+  Tensor() = default;
+  explicit Tensor(Shape shape, T fill = T(0));
+  Tensor(Shape shape, std::vector<T> values);  // values.size() must equal the shape's numel
+
+  const Shape& shape() const { return shape_; }
+  int dim() const { return static_cast<int>(shape_.size()); }
+  int64_t size(int axis) const;  // negative axes count from the end
+  int64_t numel() const { return static_cast<int64_t>(data_.size()); }
+  bool empty() const { return data_.empty(); }
+
+  T* data() { return data_.data(); }
+  const T* data() const { return data_.data(); }
+  const std::vector<T>& values() const { return data_; }
+  T& operator[](int64_t i) { return data_[static_cast<size_t>(i)]; }
+  const T& operator[](int64_t i) const { return data_[static_cast<size_t>(i)]; }
+
+  // Element access by full index, e.g. t.at({i, j}).
+  T& at(std::initializer_list<int64_t> index);
+  const T& at(std::initializer_list<int64_t> index) const;
+
+  // 2-D view [rows, cols]: rows = product of all but the last dimension (1-D: [1, n]).
+  MatrixMap matrix();
+  ConstMatrixMap matrix() const;
+  // View with an explicit row count; rows * cols must equal numel.
+  MatrixMap matrix(int64_t rows, int64_t cols);
+  ConstMatrixMap matrix(int64_t rows, int64_t cols) const;
+  ArrayMap array() { return ArrayMap(data_.data(), numel()); }
+  ConstArrayMap array() const { return ConstArrayMap(data_.data(), numel()); }
+
+  Tensor reshaped(Shape shape) const;  // same data, new shape (numel must agree)
+  void fill(T value);
+  template <typename U>
+  Tensor<U> cast() const {
+    std::vector<U> out(data_.begin(), data_.end());
+    return Tensor<U>(shape_, std::move(out));
+  }
+
+ private:
+  int64_t offset(std::initializer_list<int64_t> index) const;
+  Shape shape_;
+  std::vector<T> data_;
+};
+
+extern template class Tensor<float>;
+extern template class Tensor<double>;
+
+}  // namespace sixpack::core

@@ -1,0 +1,1 @@
+sixpack_module(data sixpack_render assimp::assimp sixpack_cholmod)

@@ -1,0 +1,1 @@
+sixpack_module(eval sixpack_train Open3D::Open3D)

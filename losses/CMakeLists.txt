@@ -1,0 +1,1 @@
+sixpack_module(losses sixpack_autograd)

@@ -1,0 +1,1 @@
+sixpack_module(models sixpack_autograd)

@@ -1,0 +1,1 @@
+sixpack_module(render sixpack_core PkgConfig::OSMESA Threads::Threads)

@@ -1,0 +1,1 @@
+sixpack_module(train sixpack_models sixpack_losses sixpack_data)
