@@ -1,13 +1,8 @@
-# sixpack_bench(NAME SOURCES... LIBS ...): one Google Benchmark program.
-function(sixpack_bench name)
-  cmake_parse_arguments(arg "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${arg_SOURCES})
-  target_link_libraries(${name} PRIVATE ${arg_LIBS} benchmark::benchmark)
-endfunction()
-
-file(GLOB bench_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(dir ${bench_dirs})
-  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
+# Each bench/<module>/ folder builds one Google Benchmark program <module>_bench from its .cpp files.
+foreach(module core autograd models losses render data train eval)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(sources)
+    add_executable(${module}_bench ${sources})
+    target_link_libraries(${module}_bench PRIVATE sixpack_${module} benchmark::benchmark)
   endif()
 endforeach()

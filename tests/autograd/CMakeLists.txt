@@ -1,0 +1,1 @@
+sixpack_module_tests(autograd)
