@@ -1,0 +1,38 @@
+#pragma once
+// Finite-difference gradient checking of autograd ops (in double), shared by every module's
+// gradcheck tests.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "autograd/variable.h"
+
+namespace sixpack::autograd {
+
+struct GradcheckOptions {
+  double eps = 1e-6, atol = 1e-5, rtol = 1e-3;
+  uint64_t seed = 0;
+};
+
+struct GradcheckResult {
+  bool ok = false;
+  std::string message;
+  double max_abs_error = 0;
+};
+
+using GradFunction = std::function<Var<double>(const std::vector<Var<double>>&)>;
+
+// Checks d f / d inputs against central differences. f may return any shape: a random
+// upstream gradient (seeded, not all ones) is used. Also proves accumulation (a pre-seeded
+// gradient is added to, not overwritten) and repeatability (backward twice, by re-running f,
+// gives the same gradients). `message` names the input, the element and both values.
+// Criterion: |analytic - numeric| <= atol + rtol * |numeric| (PyTorch's gradcheck).
+// Clears this thread's double tape first.
+GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double>>& inputs,
+                          const GradcheckOptions& options = {});
+
+// Random tensor in [lo, hi) from a seed, for tests.
+Tensor<double> random_tensor(const Shape& shape, uint64_t seed, double lo = -1, double hi = 1);
+
+}  // namespace sixpack::autograd
