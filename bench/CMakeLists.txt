@@ -6,3 +6,8 @@ foreach(module core autograd models losses render data train eval)
     target_link_libraries(${module}_bench PRIVATE sixpack_${module} benchmark::benchmark)
   endif()
 endforeach()
+# The models benchmark times a whole training step (losses included) on the tests' synthetic pair.
+if(TARGET models_bench)
+  target_link_libraries(models_bench PRIVATE sixpack_losses)
+  target_sources(models_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/losses/pair_testing.cpp)
+endif()

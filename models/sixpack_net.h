@@ -1,0 +1,50 @@
+#pragma once
+// The 6-PACK network: per-point colour+geometry features (rgb_encoder, point_fusion), pooled
+// into every anchor with weights softmax_j(-||x_j - a_i||); from [psi_i ; a_i] an attention head
+// gives a confidence per anchor (softmax over anchors) and a keypoint head K offsets from a_i.
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "autograd/parameters.h"
+#include "core/frame.h"
+#include "models/layers.h"
+#include "models/net_config.h"
+
+namespace sixpack::models {
+
+template <typename T>
+class SixPackNet {
+ public:
+  struct Output {
+    Var<T> confidence;  // [N], softmax over anchors
+    Var<T> keypoints;   // [N, K, 3], normalised coordinates of the frame
+  };
+
+  // Registers every parameter (names like "rgb.conv1.weight") initialised from `seed`.
+  SixPackNet(const NetConfig& config, uint64_t seed);
+
+  Output forward(const core::PreparedFrame& frame) const;
+  // The network as a function of its parameters: `params` maps each name of parameters() to a
+  // Var, e.g. stand-ins for some of them in a gradient check.
+  Output forward(const core::PreparedFrame& frame, const ParameterLookup<T>& params) const;
+
+  autograd::ParameterStore<T>& parameters() { return parameters_; }
+  const autograd::ParameterStore<T>& parameters() const { return parameters_; }
+  const NetConfig& config() const { return config_; }
+
+ private:
+  NetConfig config_;
+  autograd::ParameterStore<T> parameters_;
+};
+
+// Tracking: the keypoints of the most confident anchor, in camera metres ([K, 3]).
+Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
+    const SixPackNet<float>::Output& output, const core::PreparedFrame& frame);
+Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
+    const SixPackNet<double>::Output& output, const core::PreparedFrame& frame);
+
+extern template class SixPackNet<float>;
+extern template class SixPackNet<double>;
+
+}  // namespace sixpack::models

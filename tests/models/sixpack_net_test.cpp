@@ -1,0 +1,175 @@
+#include "models/sixpack_net.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "autograd/gradcheck.h"
+#include "autograd/ops.h"
+#include "core/errors.h"
+#include "tests/losses/pair_testing.h"
+
+namespace sixpack::models {
+namespace {
+
+NetConfig small_config() {
+  NetConfig config;
+  config.crop_size = 8;
+  config.rgb_features = 8;
+  config.num_keypoints = 4;
+  config.width_divisor = 8;
+  return config;
+}
+
+core::PreparedFrame small_frame() { return testing::make_synthetic_pair().frames[0]; }
+
+double max_difference(const core::Tensor<double>& a, const core::Tensor<double>& b) {
+  return (a.array() - b.array()).abs().maxCoeff();
+}
+
+TEST(SixPackNet, RegistersNamedParametersWithPytorchInit) {
+  const SixPackNet<float> net(NetConfig{}, 1);
+  const auto& p = net.parameters();
+  EXPECT_EQ(p.count(), 34u);  // 17 layers
+  EXPECT_EQ(p.get("rgb.conv1.weight").shape(), (core::Shape{32, 3, 3, 3}));
+  EXPECT_EQ(p.get("rgb.project.weight").shape(), (core::Shape{32, 128, 1, 1}));
+  EXPECT_EQ(p.get("fusion.all1.weight").shape(), (core::Shape{320, 640}));
+  EXPECT_EQ(p.get("fusion.all2.bias").shape(), (core::Shape{160}));
+  EXPECT_EQ(p.get("attention.fc1.weight").shape(), (core::Shape{90, 163}));
+  EXPECT_EQ(p.get("keypoint.fc2.weight").shape(), (core::Shape{24, 90}));
+  for (const auto& name : p.names()) {
+    const bool bias = name.ends_with(".bias");
+    const auto& w = p.get(bias ? name.substr(0, name.size() - 5) + ".weight" : name).value();
+    const double bound = 1 / std::sqrt(static_cast<double>(w.numel() / w.size(0)));
+    const auto values = p.get(name).value().array();
+    EXPECT_LE(values.abs().maxCoeff(), bound) << name;
+    EXPECT_GT(values.abs().maxCoeff(), 0.5 * bound) << name;  // spread over the range
+  }
+}
+
+TEST(SixPackNet, SameSeedSameNetwork) {
+  const SixPackNet<float> a(small_config(), 3), b(small_config(), 3), c(small_config(), 4);
+  const auto& w = [](const SixPackNet<float>& n) {
+    return n.parameters().get("fusion.mix.weight").value().values();
+  };
+  EXPECT_EQ(w(a), w(b));
+  EXPECT_NE(w(a), w(c));
+}
+
+TEST(SixPackNet, OutputShapesAndConfidenceIsADistribution) {
+  const core::PreparedFrame frame = small_frame();
+  for (bool recentred : {false, true}) {
+    NetConfig config = small_config();
+    config.recentred_pooling = recentred;
+    const SixPackNet<double> net(config, 2);
+    const auto out = net.forward(frame);
+    EXPECT_EQ(out.confidence.shape(), (core::Shape{8}));
+    EXPECT_EQ(out.keypoints.shape(), (core::Shape{8, 4, 3}));
+    EXPECT_NEAR(out.confidence.value().array().sum(), 1.0, 1e-12);
+    EXPECT_GT(out.confidence.value().array().minCoeff(), 0.0);
+    autograd::clear_tape<double>();
+  }
+}
+
+TEST(SixPackNet, KeypointsAreOffsetsFromTheAnchors) {
+  SixPackNet<double> net(small_config(), 2);
+  autograd::Var<double> weight = net.parameters().get("keypoint.fc2.weight");
+  autograd::Var<double> bias_var = net.parameters().get("keypoint.fc2.bias");
+  weight.mutable_value().fill(0);
+  core::Tensor<double>& bias = bias_var.mutable_value();
+  for (int64_t i = 0; i < bias.numel(); ++i) bias[i] = 0.1 * static_cast<double>(i);
+  const core::PreparedFrame frame = small_frame();
+  autograd::NoGradGuard guard;
+  const core::Tensor<double> k = net.forward(frame).keypoints.value();
+  for (int64_t a = 0; a < 8; ++a) {
+    for (int64_t j = 0; j < 4; ++j) {
+      for (int64_t c = 0; c < 3; ++c) {
+        EXPECT_NEAR(k.at({a, j, c}), frame.anchors.at({a, c}) + bias[3 * j + c], 1e-12);
+      }
+    }
+  }
+}
+
+TEST(SixPackNet, PoolingIgnoresThePointOrder) {
+  const core::PreparedFrame frame = small_frame();
+  core::PreparedFrame shuffled = frame;
+  const int64_t m = frame.points.size(0);
+  for (int64_t j = 0; j < m; ++j) {  // reverse the points with their pixels
+    shuffled.points.matrix().row(j) = frame.points.matrix().row(m - 1 - j);
+    shuffled.pixel_index[static_cast<size_t>(j)] =
+        frame.pixel_index[static_cast<size_t>(m - 1 - j)];
+  }
+  autograd::NoGradGuard guard;
+  for (bool recentred : {false, true}) {
+    NetConfig config = small_config();
+    config.recentred_pooling = recentred;
+    const SixPackNet<double> net(config, 6);
+    const auto a = net.forward(frame), b = net.forward(shuffled);
+    EXPECT_LT(max_difference(a.keypoints.value(), b.keypoints.value()), 1e-12);
+    EXPECT_LT(max_difference(a.confidence.value(), b.confidence.value()), 1e-12);
+  }
+}
+
+TEST(SixPackNet, RecentredVariantSharesParametersButDiffers) {
+  NetConfig config = small_config();
+  const SixPackNet<double> plain(config, 6);
+  config.recentred_pooling = true;
+  const SixPackNet<double> recentred(config, 6);
+  EXPECT_EQ(plain.parameters().names(), recentred.parameters().names());
+  autograd::NoGradGuard guard;
+  const core::PreparedFrame frame = small_frame();
+  EXPECT_GT(max_difference(plain.forward(frame).keypoints.value(),
+                           recentred.forward(frame).keypoints.value()),
+            1e-6);
+}
+
+TEST(SixPackNet, FloatAgreesWithDouble) {
+  const SixPackNet<float> f(small_config(), 8);
+  const SixPackNet<double> d(small_config(), 8);
+  const core::PreparedFrame frame = small_frame();
+  autograd::NoGradGuard guard;
+  const auto of = f.forward(frame);
+  const auto od = d.forward(frame);
+  EXPECT_LT(max_difference(of.keypoints.value().cast<double>(), od.keypoints.value()), 1e-5);
+  EXPECT_LT(max_difference(of.confidence.value().cast<double>(), od.confidence.value()), 1e-5);
+}
+
+TEST(SixPackNet, TrackingForwardRecordsNothing) {
+  const SixPackNet<float> net(small_config(), 1);
+  autograd::NoGradGuard guard;
+  net.forward(small_frame());
+  EXPECT_EQ(autograd::tape_size<float>(), 0u);
+}
+
+TEST(SixPackNet, BestKeypointsOfTheMostConfidentAnchorInCameraMetres) {
+  core::PreparedFrame frame = small_frame();
+  SixPackNet<double>::Output out;
+  out.confidence = autograd::constant(core::Tensor<double>({3}, {0.1, 0.7, 0.2}));
+  out.keypoints = autograd::constant(autograd::random_tensor({3, 2, 3}, 9));
+  const auto k = best_keypoints_camera(out, frame);
+  ASSERT_EQ(k.rows(), 2);
+  for (int64_t j = 0; j < 2; ++j) {
+    const Eigen::Vector3d p(out.keypoints.value().at({1, j, 0}),
+                            out.keypoints.value().at({1, j, 1}),
+                            out.keypoints.value().at({1, j, 2}));
+    const Eigen::Vector3d expected = frame.prior.R * (frame.scale * p) + frame.prior.t;
+    EXPECT_LT((k.row(j).transpose() - expected).norm(), 1e-12);
+  }
+}
+
+TEST(SixPackNet, BadFramesAreErrors) {
+  const SixPackNet<float> net(small_config(), 1);
+  autograd::NoGradGuard guard;
+  core::PreparedFrame frame = small_frame();
+  frame.pixel_index[0] = 64;  // outside the 8 x 8 crop
+  EXPECT_THROW(net.forward(frame), core::Error);
+  frame = small_frame();
+  frame.pixel_index.pop_back();
+  EXPECT_THROW(net.forward(frame), core::Error);
+  frame = small_frame();
+  frame.rgb = core::Tensor<float>({3, 16, 16});
+  EXPECT_THROW(net.forward(frame), core::Error);
+}
+
+}  // namespace
+}  // namespace sixpack::models
