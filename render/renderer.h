@@ -23,11 +23,19 @@ struct Light {
   Eigen::Vector3f color = Eigen::Vector3f::Ones();
 };
 
+// Shading: albedo = vertex colour (white when the mesh has none) times the diffuse texture (when
+// the mesh has one; uvs follow the OBJ convention, v = 0 at the image bottom); colour = ambient *
+// albedo + sum over lights of color * (albedo * Lambert + specular * Blinn-Phong^shininess).
+// Two-sided: normals are turned towards the camera. No lights: ambient only. Meshes that are
+// closed and consistently wound (after merging coincident vertices) are drawn with back faces
+// culled, about 2x faster and the same image as long as the camera is outside them.
 struct Scene {
   std::vector<SceneObject> objects;
-  std::vector<Light> lights;
+  std::vector<Light> lights;  // at most Renderer::kMaxLights
   Eigen::Vector3f ambient = Eigen::Vector3f::Constant(0.3f);
   Eigen::Vector3f background = Eigen::Vector3f::Zero();  // RGB in [0, 1] where nothing is hit
+  float specular = 0.1f;
+  float shininess = 32.0f;
 };
 
 struct RenderedFrame {
@@ -36,10 +44,22 @@ struct RenderedFrame {
   cv::Mat mask;   // CV_8UC1, instance ids
 };
 
-// One OSMesa context (one per thread; not shareable across threads).
+struct RendererOptions {
+  double near = 0.01;  // clip planes, metres along camera z
+  double far = 100.0;
+  // Raise glibc's trim and mmap thresholds once per process (llvmpipe's per-frame buffers are
+  // otherwise unmapped and re-faulted every frame: about 2x the CPU time). Off only to measure.
+  bool tune_malloc = true;
+};
+
+// One OSMesa context (one per thread; not shareable across threads). Vertex buffers are cached
+// per mesh address and re-uploaded when the mesh's sizes, buffers or sampled contents change;
+// call forget() after editing a mesh in place or before freeing many meshes.
 class Renderer {
  public:
-  explicit Renderer(const core::Intrinsics& intrinsics);
+  static constexpr int kMaxLights = 8;
+
+  explicit Renderer(const core::Intrinsics& intrinsics, const RendererOptions& options = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -47,9 +67,17 @@ class Renderer {
   RenderedFrame render(const Scene& scene);
   const core::Intrinsics& intrinsics() const;
 
+  void forget(const core::Mesh* mesh);  // drops the mesh's GPU buffers, if cached
+  void clear_cache();
+  size_t cached_meshes() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+// OpenCV-convention camera frame to GL clip space for these intrinsics (column-major, as GL
+// wants it), including the half-pixel shift between OpenCV and GL pixel centres.
+Eigen::Matrix4f projection_matrix(const core::Intrinsics& intrinsics, double near, double far);
 
 }  // namespace sixpack::render

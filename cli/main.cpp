@@ -1,0 +1,245 @@
+// sixpack: the command-line entry point. Subcommands parse arguments, load and validate configs
+// (a config error exits 2 before any work), and call the libraries.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+#include "core/allocator.h"
+#include "core/camera.h"
+#include "core/errors.h"
+#include "core/io.h"
+#include "data/mesh_io.h"
+#include "data/pair_queue.h"
+#include "data/sequence_reader.h"
+#include "data/sequences.h"
+#include "eval/eval_config.h"
+#include "eval/evaluation.h"
+#include "eval/model_loader.h"
+#include "eval/report.h"
+#include "eval/tracker.h"
+#include "render/frame_io.h"
+#include "render/renderer.h"
+#include "train/train_config.h"
+#include "train/trainer.h"
+
+namespace {
+
+using namespace sixpack;
+namespace fs = std::filesystem;
+
+// A config that failed validation: reported with exit code 2.
+struct ConfigError {
+  std::string message;
+};
+
+core::Config load_config(const core::ConfigSchema& schema, const std::string& path,
+                         const std::vector<std::string>& overrides) {
+  try {
+    return path.empty() ? core::Config::defaults(schema, overrides)
+                        : core::Config::load(schema, path, overrides);
+  } catch (const core::Error& e) {
+    throw ConfigError{e.what()};
+  }
+}
+
+// A tqdm-like bar on a terminal, a line every 5 % otherwise.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
+  void operator()(int64_t done, int64_t total) {
+    if (total <= 0) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+    const int percent = static_cast<int>(100 * done / total);
+    if (tty_) {
+      const int filled = percent * 30 / 100;
+      fmt::print(stderr, "\r{} [{:<30}] {}/{} {:3d}%  ETA {:.0f}s ", label_, std::string(filled, '#'),
+                 done, total, percent, eta);
+      if (done == total) fmt::print(stderr, "\n");
+    } else if (percent / 5 != last_ / 5 || done == total) {
+      fmt::print(stderr, "{}: {}/{} ({}%), ETA {:.0f}s\n", label_, done, total, percent, eta);
+    }
+    last_ = percent;
+  }
+
+ private:
+  std::string label_;
+  bool tty_;
+  int last_ = -1;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+int run_train(const std::string& path, const std::vector<std::string>& overrides,
+              const std::string& resume, bool print_config, bool quiet) {
+  const std::string config_path =
+      resume.empty() || !path.empty() ? path : resume + "/config.yaml";
+  const core::Config config = load_config(train::train_schema(), config_path, overrides);
+  if (print_config) {
+    fmt::print("{}", config.to_yaml(core::Config::Comments::kDocs));
+    return 0;
+  }
+  train::TrainOptions options;
+  options.resume_dir = resume;
+  options.quiet = quiet;
+  const train::TrainResult r = train::train(config, options);
+  fmt::print("trained {} steps in {:.1f} s ({:.1f} pairs/s, data wait {:.0f} %); loss {:.4f} -> {:.4f}; "
+             "best validation {:.4f}\nrun: {}\n",
+             r.steps, r.seconds, r.pairs_per_second, 100 * r.data_wait_fraction, r.first_loss,
+             r.last_loss, r.best_validation, r.run_dir);
+  return 0;
+}
+
+int run_eval(const std::string& path, const std::vector<std::string>& overrides) {
+  const core::Config config = load_config(eval::eval_schema(), path, overrides);
+  const std::string out = config.get_string("run.root") + "/" + config.get_string("run.name");
+  fs::create_directories(out);
+  config.save(out + "/config.yaml");
+  ProgressBar bar("eval");
+  const eval::EvalResults results = eval::evaluate(config, out, std::ref(bar));
+  eval::write_report(results, out,
+                     fmt::format("Config: `{}` (hash {}).", path.empty() ? "defaults" : path,
+                                 config.hash()));
+  fmt::print("report: {}/report.md\n", out);
+  return 0;
+}
+
+int run_data_make(const std::string& path, const std::vector<std::string>& overrides,
+                  const std::string& out, int64_t pairs) {
+  const core::Config config = load_config(train::train_schema(), path, overrides);
+  ProgressBar bar("pairs");
+  data::make_dataset(train::pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")),
+                     pairs, std::max<int>(1, static_cast<int>(config.get_int("data.workers"))), out,
+                     std::ref(bar));
+  fmt::print("dataset: {} ({} pairs)\n", out, pairs);
+  return 0;
+}
+
+int run_data_sequences(const std::string& path, const std::vector<std::string>& overrides) {
+  const core::Config config = load_config(eval::eval_schema(), path, overrides);
+  ProgressBar bar("frames");
+  const std::string root = config.get_string("sequences.root");
+  data::make_sequences(eval::sequence_settings(config), root, std::ref(bar));
+  fmt::print("sequences: {}\n", root);
+  return 0;
+}
+
+int run_render(const std::string& mesh_path, const std::string& pose_text,
+               const std::string& intrinsics_path, const std::string& out) {
+  const core::Mesh mesh = data::load_mesh(mesh_path);
+  const core::Pose pose = core::parse_pose(pose_text, "--pose");
+  const core::Intrinsics k =
+      intrinsics_path.empty() ? core::Intrinsics{} : core::load_intrinsics(intrinsics_path);
+  render::Renderer renderer(k);
+  render::Scene scene;
+  scene.objects.push_back({&mesh, pose, 1});
+  scene.lights.push_back({});
+  render::save_frame(renderer.render(scene), out, "0000");
+  fmt::print("wrote {}/0000_{{color,depth,mask}}.png\n", out);
+  return 0;
+}
+
+int run_track(const std::string& weights, const std::string& sequence, int instance,
+              const std::string& init_pose, const std::string& out, bool no_temporal) {
+  const eval::LoadedModel model = eval::load_model(weights);
+  const data::SequenceReader reader(sequence);
+  int index = -1;
+  for (size_t i = 0; i < reader.instances().size(); ++i) {
+    if (reader.instances()[i].instance_id == instance) index = static_cast<int>(i);
+  }
+  core::check(index >= 0, "{}: no instance {} in the sequence's meta files", sequence, instance);
+  eval::TrackerOptions options;
+  options.temporal = !no_temporal;
+  eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), options, 1);
+  const core::Pose start = init_pose.empty()
+                               ? reader.annotations(0)[static_cast<size_t>(index)].pose
+                               : core::parse_pose(init_pose, "--init-pose");
+  const Eigen::Vector3d extents = reader.annotations(0)[static_cast<size_t>(index)].extents;
+  std::string lines;
+  ProgressBar bar("track");
+  for (int f = 0; f < reader.size(); ++f) {
+    const auto frame = reader.frame(f);
+    const auto r = f == 0 ? tracker.init(frame.rgb, frame.depth, start, extents)
+                          : tracker.track(frame.rgb, frame.depth);
+    lines += core::format_pose(r.pose) + (r.lost ? "  # lost\n" : "\n");
+    bar(f + 1, reader.size());
+  }
+  if (out.empty()) {
+    fmt::print("{}", lines);
+  } else {
+    core::write_text_atomic(out, lines);
+    fmt::print(stderr, "poses: {}\n", out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sixpack::core::tune_allocator();
+  CLI::App app{"sixpack: category-level 6D pose tracking with anchor-based keypoints (6-PACK)"};
+  app.require_subcommand(1);
+
+  std::string config_path, resume, out, mesh, pose, intrinsics, weights, sequence, init_pose;
+  std::vector<std::string> overrides;
+  bool print_config = false, quiet = false, no_temporal = false;
+  int instance = 1;
+  int64_t pairs = 1000;
+
+  auto* train_cmd = app.add_subcommand("train", "train a model from a config");
+  train_cmd->add_option("config", config_path, "YAML config (configs/*.yaml)");
+  train_cmd->add_option("overrides", overrides, "key=value overrides (+key=value adds a key)");
+  train_cmd->add_option("--resume", resume, "continue the run in this directory");
+  train_cmd->add_flag("--print-config", print_config, "print the resolved config and exit");
+  train_cmd->add_flag("--quiet", quiet, "no progress output");
+
+  auto* eval_cmd = app.add_subcommand("eval", "track held-out sequences and write a report");
+  eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
+  eval_cmd->add_option("overrides", overrides, "key=value overrides");
+
+  auto* track_cmd = app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
+  track_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
+  track_cmd->add_option("--sequence", sequence, "scene folder in the NOCS layout")->required();
+  track_cmd->add_option("--instance", instance, "instance id (meta files)");
+  track_cmd->add_option("--init-pose", init_pose, "initial pose: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
+  track_cmd->add_option("--out", out, "pose file (default: stdout)");
+  track_cmd->add_flag("--no-temporal", no_temporal, "previous pose as prior");
+
+  auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
+  render_cmd->add_option("--mesh", mesh, "OBJ/PLY/STL/OFF/glTF file")->required();
+  render_cmd->add_option("--pose", pose, "camera from object: 'R | t' (12 numbers) or 4x4 (16)")->required();
+  render_cmd->add_option("--intrinsics", intrinsics, "fx fy cx cy width height file (default: NOCS REAL275)");
+  render_cmd->add_option("--out", out, "output folder")->required();
+
+  auto* data_cmd = app.add_subcommand("data", "make datasets");
+  data_cmd->require_subcommand(1);
+  auto* make_cmd = data_cmd->add_subcommand("make", "render training pairs once into a folder");
+  make_cmd->add_option("config", config_path, "training config")->required();
+  make_cmd->add_option("overrides", overrides, "key=value overrides");
+  make_cmd->add_option("--out", out, "dataset folder")->required();
+  make_cmd->add_option("--pairs", pairs, "number of pairs");
+  auto* seq_cmd = data_cmd->add_subcommand("sequences", "render the held-out test sequences");
+  seq_cmd->add_option("config", config_path, "eval config (sequences.*)");
+  seq_cmd->add_option("overrides", overrides, "key=value overrides");
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
+    if (*eval_cmd) return run_eval(config_path, overrides);
+    if (*track_cmd) return run_track(weights, sequence, instance, init_pose, out, no_temporal);
+    if (*render_cmd) return run_render(mesh, pose, intrinsics, out);
+    if (*make_cmd) return run_data_make(config_path, overrides, out, pairs);
+    if (*seq_cmd) return run_data_sequences(config_path, overrides);
+  } catch (const ConfigError& e) {
+    fmt::print(stderr, "sixpack: invalid config:\n{}\n", e.message);
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sixpack: error: {}\n", e.what());
+    return 1;
+  }
+  return 1;
+}
