@@ -37,6 +37,12 @@ Intrinsics load_intrinsics(const std::string& path) {
   return k;
 }
 
+Intrinsics scaled_intrinsics(const Intrinsics& k, int width, int height) {
+  const double sx = static_cast<double>(width) / k.width;
+  const double sy = static_cast<double>(height) / k.height;
+  return {k.fx * sx, k.fy * sy, (k.cx + 0.5) * sx - 0.5, (k.cy + 0.5) * sy - 0.5, width, height};
+}
+
 void save_intrinsics(const Intrinsics& k, const std::string& path) {
   write_text_atomic(path, fmt::format("# fx fy cx cy width height\n{:.9g} {:.9g} {:.9g} {:.9g} {} {}\n",
                                       k.fx, k.fy, k.cx, k.cy, k.width, k.height));

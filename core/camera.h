@@ -18,6 +18,9 @@ struct Intrinsics {
   }
 };
 
+// The same camera resampled to width x height (pixel centres kept consistent).
+Intrinsics scaled_intrinsics(const Intrinsics& k, int width, int height);
+
 // Reads "fx fy cx cy width height" (whitespace separated, '#' comments) from a file.
 Intrinsics load_intrinsics(const std::string& path);
 void save_intrinsics(const Intrinsics& k, const std::string& path);

@@ -32,7 +32,8 @@ Tensor<T>::Tensor(Shape shape, T fill) : shape_(std::move(shape)) {
 }
 
 template <typename T>
-Tensor<T>::Tensor(Shape shape, std::vector<T> values) : shape_(std::move(shape)), data_(std::move(values)) {
+Tensor<T>::Tensor(Shape shape, std::vector<T> values)
+    : shape_(std::move(shape)), data_(values.begin(), values.end()) {
   check_rank(shape_);
   check(shape_numel(shape_) == numel(), "tensor: {} values do not fill shape {}", numel(),
         shape_string(shape_));
@@ -101,7 +102,10 @@ template <typename T>
 Tensor<T> Tensor<T>::reshaped(Shape shape) const {
   check(shape_numel(shape) == numel(), "tensor: cannot reshape {} to {}", shape_string(shape_),
         shape_string(shape));
-  return Tensor<T>(std::move(shape), data_);
+  Tensor<T> out;
+  out.shape_ = std::move(shape);
+  out.data_ = data_;
+  return out;
 }
 
 template <typename T>

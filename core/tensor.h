@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,22 @@ using Shape = std::vector<int64_t>;
 
 std::string shape_string(const Shape& shape);  // "[2, 3]"
 int64_t shape_numel(const Shape& shape);
+
+// Every tensor starts on a 64-byte boundary. Eigen's vectorised kernels peel a misaligned head
+// off scalar-wise, so with malloc's 16-byte alignment the summation order (and the last bits of
+// every reduction) would depend on where the allocator happened to put the data: runs with the
+// same seed would differ. Aligned storage makes them bit-identical.
+template <typename T>
+struct AlignedAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlignment{64};
+  AlignedAllocator() = default;
+  template <typename U>
+  explicit AlignedAllocator(const AlignedAllocator<U>& /*other*/) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
+  void deallocate(T* p, size_t /*n*/) { ::operator delete(p, kAlignment); }
+  bool operator==(const AlignedAllocator& /*other*/) const { return true; }
+};
 
 template <typename T>
 class Tensor {
@@ -36,7 +53,7 @@ class Tensor {
 
   T* data() { return data_.data(); }
   const T* data() const { return data_.data(); }
-  const std::vector<T>& values() const { return data_; }
+  std::vector<T> values() const { return {data_.begin(), data_.end()}; }  // a copy
   T& operator[](int64_t i) { return data_[static_cast<size_t>(i)]; }
   const T& operator[](int64_t i) const { return data_[static_cast<size_t>(i)]; }
 
@@ -64,7 +81,7 @@ class Tensor {
  private:
   int64_t offset(std::initializer_list<int64_t> index) const;
   Shape shape_;
-  std::vector<T> data_;
+  std::vector<T, AlignedAllocator<T>> data_;
 };
 
 extern template class Tensor<float>;

@@ -30,7 +30,7 @@ function(sixpack_module_tests module)
   endforeach()
 endfunction()
 
-foreach(module core autograd models losses render data train eval cli)
+foreach(module core autograd models losses render data train eval cli)  # cli: its own CMakeLists
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,0 +1,52 @@
+#pragma once
+// Turns one RGB-D frame and a prior pose into the network's input (core::PreparedFrame), shared by
+// training (data/training_pairs) and tracking (eval/). Only the crop around the search cube is
+// touched, so this costs well under a millisecond at 640x480.
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <random>
+
+#include "core/camera.h"
+#include "core/frame.h"
+#include "core/se3.h"
+
+namespace sixpack::data {
+
+struct FrameSettings {
+  int num_points = 500;      // M points sampled inside the cube
+  int min_points = 50;       // fewer observed points: "no object here"
+  int anchor_grid = 5;       // G: anchors form a G^3 grid over [-1, 1]^3 (1: the centre only)
+  int crop_size = 64;        // S: the RGB crop is resized to S x S
+  double cube_factor = 1.3;  // cube side = cube_factor * the box's longest side
+  double point_noise = 0.0;  // Gaussian noise on the points, metres (std), for training
+};
+
+// ImageNet statistics applied to the [0, 1] RGB crop.
+inline constexpr float kImageMean[3] = {0.485f, 0.456f, 0.406f};
+inline constexpr float kImageStd[3] = {0.229f, 0.224f, 0.225f};
+
+// Half side of the search cube for a box of `extents` (metres).
+double search_scale(const Eigen::Vector3d& extents, const FrameSettings& settings);
+
+// The G^3 anchor grid [G^3, 3]; anchor (ix, iy, iz) is row (ix * G + iy) * G + iz.
+core::Tensor<float> anchor_grid(int grid);
+
+// CV_8UC3 RGB [S, S] -> [3, S, S] float, ImageNet mean/std normalised.
+core::Tensor<float> normalise_crop(const cv::Mat& crop);
+// The inverse for crops made by normalise_crop: exact, since they came from 8-bit values.
+cv::Mat denormalise_crop(const core::Tensor<float>& rgb);
+
+// rgb: CV_8UC3 RGB, depth: CV_32FC1 metres (0 = missing), both of the intrinsics' size.
+// prior: camera from object guess; the search cube is centred on it and aligned with it.
+// Returns std::nullopt when fewer than settings.min_points depth points fall inside the cube
+// (or the cube is not in view). Throws core::Error on images of the wrong type or size.
+std::optional<core::PreparedFrame> prepare_frame(const cv::Mat& rgb, const cv::Mat& depth,
+                                                 const core::Intrinsics& intrinsics,
+                                                 const core::Pose& prior,
+                                                 const Eigen::Vector3d& extents,
+                                                 const FrameSettings& settings,
+                                                 std::mt19937_64& rng);
+
+}  // namespace sixpack::data

@@ -1,0 +1,157 @@
+#include "data/training_pairs.h"
+
+#include <opencv2/core.hpp>
+
+#include "core/errors.h"
+#include "data/categories.h"
+#include "data/surface_sampling.h"
+
+namespace sixpack::data {
+
+namespace {
+
+using Uniform = std::uniform_real_distribution<double>;
+
+// Independent streams per (seed, pair, attempt), whatever thread makes the
+// pair.
+std::mt19937_64 pair_rng(uint64_t seed, int64_t index, int attempt) {
+  const auto i = static_cast<uint64_t>(index);
+  std::seed_seq seq{uint32_t(seed), uint32_t(seed >> 32), uint32_t(i), uint32_t(i >> 32),
+                    uint32_t(attempt)};
+  return std::mt19937_64(seq);
+}
+
+Eigen::Vector3d uniform_vector(double half_range, std::mt19937_64& rng) {
+  Uniform u(-half_range, half_range);
+  return {u(rng), u(rng), u(rng)};
+}
+
+template <typename T>
+const T& pick(const std::vector<T>& items, std::mt19937_64& rng) {
+  return items[std::uniform_int_distribution<size_t>(0, items.size() - 1)(rng)];
+}
+
+}  // namespace
+
+core::Pose apply_relative_motion(const core::Pose& pose0, const core::Pose& delta) {
+  return {delta.R * pose0.R, pose0.t + delta.t};
+}
+
+void jitter_colours(cv::Mat& rgb, const ColourJitter& jitter, std::mt19937_64& rng) {
+  core::check(rgb.type() == CV_8UC3, "jitter_colours: expected CV_8UC3, got type {}", rgb.type());
+  const double offset = 255.0 * Uniform(-jitter.brightness, jitter.brightness)(rng);
+  const double contrast = Uniform(1 - jitter.contrast, 1 + jitter.contrast)(rng);
+  const cv::Scalar channel_means = cv::mean(rgb);
+  const double mean = (channel_means[0] + channel_means[1] + channel_means[2]) / 3;
+  // x' = g (x - mean) + mean + offset per channel, g = contrast * channel gain;
+  // saturating.
+  cv::Matx34f affine = cv::Matx34f::zeros();
+  for (int c = 0; c < 3; ++c) {
+    const double gain = contrast * Uniform(1 - jitter.channel, 1 + jitter.channel)(rng);
+    affine(c, c) = static_cast<float>(gain);
+    affine(c, 3) = static_cast<float>(mean * (1 - gain) + offset);
+  }
+  cv::transform(rgb, rgb, affine);
+}
+
+PairGenerator::PairGenerator(const PairConfig& config, render::Renderer& renderer)
+    : config_(config), renderer_(renderer) {
+  const auto& k = renderer.intrinsics();
+  core::check(k.width == config.intrinsics.width && k.height == config.intrinsics.height,
+              "PairGenerator: renderer is {}x{}, config wants {}x{}", k.width, k.height,
+              config.intrinsics.width, config.intrinsics.height);
+  const Category& target = category_by_id(config.category_id);
+  targets_ = source_instances(config.instances, target, config.split);
+  for (const Category& c : categories()) {
+    if (c.id == target.id) continue;
+    const std::vector<InstanceRecord> train = source_instances(config.instances, c, Split::kTrain);
+    const auto n = std::min<size_t>(train.size(), std::max(config.distractor_pool, 0));
+    distractors_.insert(distractors_.end(), train.begin(), train.begin() + n);
+  }
+}
+
+PairGenerator::~PairGenerator() { release_cache(); }
+
+void PairGenerator::release_cache() {
+  for (const auto& [key, instance] : cache_) renderer_.forget(&instance->mesh);
+  cache_.clear();
+}
+
+const PairGenerator::Instance& PairGenerator::instance(const InstanceRecord& record) {
+  auto& slot = cache_[{record.category, record.seed}];
+  if (!slot) {
+    slot = std::make_unique<Instance>();
+    slot->mesh = load_instance(record);
+    slot->surface = sample_surface(slot->mesh, config_.surface_samples, record.seed);
+  }
+  return *slot;
+}
+
+core::TrainingPair PairGenerator::make(uint64_t seed, int64_t index) {
+  // Evict between pairs only: attempt() holds pointers into the cache.
+  if (static_cast<int>(cache_.size()) > config_.mesh_cache) release_cache();
+  for (int a = 0; a < config_.max_attempts; ++a) {
+    std::mt19937_64 rng = pair_rng(seed, index, a);
+    if (auto pair = attempt(rng)) return std::move(*pair);
+  }
+  core::fail("training pair {} of seed {}: no usable views of '{}' in {} attempts", index, seed,
+             category_by_id(config_.category_id).name, config_.max_attempts);
+}
+
+std::optional<core::TrainingPair> PairGenerator::attempt(std::mt19937_64& rng) {
+  const Category& category = category_by_id(config_.category_id);
+  const Instance& target = instance(pick(targets_, rng));
+  std::vector<const core::Mesh*> distractors;
+  const int n_distractors = distractors_.empty() ? 0
+                                                 : std::uniform_int_distribution<int>(
+                                                       0, config_.scene.max_distractors)(rng);
+  for (int i = 0; i < n_distractors; ++i)
+    distractors.push_back(&instance(pick(distractors_, rng)).mesh);
+  Layout layout = make_layout({&target.mesh}, distractors, config_.scene, rng);
+  const Eigen::Vector3d centre = layout.objects[0].world_from_object.t;  // NOCS: box centre
+  const core::Pose camera0 = random_viewpoint(centre, config_.scene, rng);
+  if (Uniform(0, 1)(rng) < config_.scene.occluder_probability)
+    add_occluder(layout, camera0.inverse().t, centre, rng);
+
+  core::TrainingPair pair;
+  pair.category = category.index();
+  pair.symmetric = category.symmetric;
+  pair.extents = target.mesh.bounds().sizes().cast<double>();
+  pair.surface_samples = target.surface;
+  pair.gt_pose[0] = camera0 * layout.objects[0].world_from_object;
+  const core::Pose delta = core::Pose::from_euler(uniform_vector(config_.max_rotation, rng),
+                                                  uniform_vector(config_.max_translation, rng));
+  pair.gt_pose[1] = apply_relative_motion(pair.gt_pose[0], delta);
+  const bool camera_moves = Uniform(0, 1)(rng) < config_.camera_motion_probability;
+
+  std::optional<core::TrainingPair> result = pair;
+  for (int k = 0; k < 2 && result; ++k) {
+    core::Pose camera = camera0;
+    if (k == 1 && camera_moves) {
+      camera = pair.gt_pose[1] * pair.gt_pose[0].inverse() * camera0;  // the scene moves as one
+    } else if (k == 1) {
+      layout.objects[0].world_from_object = camera0.inverse() * pair.gt_pose[1];
+    }
+    render::RenderedFrame frame = renderer_.render(layout.view(camera));
+    if (cv::countNonZero(frame.mask == 1) < config_.frame.min_points) {
+      result.reset();  // hidden or out of view
+      break;
+    }
+    const cv::Mat depth =
+        render::add_depth_noise(frame.depth, config_.intrinsics, config_.depth_noise, rng());
+    jitter_colours(frame.rgb, config_.colour, rng);
+    core::Pose prior = pair.gt_pose[k];
+    prior.t += uniform_vector(config_.prior_jitter, rng);
+    auto prepared = prepare_frame(frame.rgb, depth, config_.intrinsics, prior, pair.extents,
+                                  config_.frame, rng);
+    if (prepared) {
+      result->frames[k] = std::move(*prepared);
+    } else {
+      result.reset();
+    }
+  }
+  layout.release(renderer_);
+  return result;
+}
+
+}  // namespace sixpack::data

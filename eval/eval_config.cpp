@@ -1,0 +1,61 @@
+#include "eval/eval_config.h"
+
+#include "data/categories.h"
+
+namespace sixpack::eval {
+
+namespace {
+core::ConfigSchema make_schema() {
+  core::ConfigSchema s;
+  s.add_int("seed", 1, 0, INT64_MAX, "seed of the initial-pose noise and frame sampling");
+  s.add_string("run.name", "eval", {}, "report directory name under run.root");
+  s.add_string("run.root", "runs", {}, "folder holding run directories");
+  s.add_string("sequences.root", "datasets/sequences", {}, "test sequences (NOCS layout)");
+  s.add_bool("sequences.generate", true, "render the sequences first if root holds none");
+  s.add_int("sequences.scenes", 6, 1, 1000, "scenes to generate");
+  s.add_int("sequences.frames", 300, 2, 100000, "frames per scene to generate");
+  s.add_int("sequences.width", 640, 32, 4096, "image width (NOCS camera scaled)");
+  s.add_int("sequences.height", 480, 32, 4096, "image height");
+  s.add_int("sequences.seed", 275, 0, INT64_MAX, "seed of the generated scenes");
+  s.add_int("sequences.max_frames", 0, 0, 100000, "evaluate only the first N frames (0: all)");
+  for (const auto& category : data::categories()) {
+    s.add_string("models." + category.name, "", {},
+                 "6-PACK run dir or weights (.safetensors); empty: category not evaluated");
+    s.add_string("no_anchor." + category.name, "", {}, "no-anchor ablation run dir or weights");
+  }
+  s.add_bool("methods.icp", true, "Open3D point-to-plane ICP baseline");
+  s.add_bool("methods.no_anchor", true, "KeypointNet-like ablation (needs no_anchor.*)");
+  s.add_bool("methods.ours_no_temporal", true, "6-PACK without temporal prediction");
+  s.add_bool("methods.ours", true, "6-PACK");
+  s.add_double("init.noise", 0.02, 0, 1, "initial pose: GT + U(+-noise) per axis, metres");
+  s.add_int("robustness.seeds", 5, 0, 100, "extra runs of ours with other init-noise seeds");
+  s.add_double("robustness.drop_fraction", 0.14, 0, 0.9, "dropped-frames run (0: off)");
+  s.add_bool("tracker.candidate_search", false, "released code's 27 translation candidates");
+  s.add_bool("tracker.fixed_reference", false, "frame 0's keypoints as the reference");
+  s.add_int("tracker.init_rounds", 10, 1, 100, "T of the initial refinement");
+  s.add_double("icp.max_correspondence", 0.015, 1e-4, 1, "metres");
+  s.add_int("icp.max_iterations", 50, 1, 10000, "ICP iterations per frame");
+  s.add_double("icp.voxel", 0.004, 0, 0.1, "downsampling voxel, metres");
+  s.add_int("icp.points", 2000, 50, 100000, "points cropped from the search cube");
+  s.add_int("report.sample_frames", 3, 0, 100, "frames drawn per category");
+  return s;
+}
+}  // namespace
+
+const core::ConfigSchema& eval_schema() {
+  static const core::ConfigSchema schema = make_schema();
+  return schema;
+}
+
+data::SequenceSettings sequence_settings(const core::Config& c) {
+  data::SequenceSettings s;
+  s.scenes = static_cast<int>(c.get_int("sequences.scenes"));
+  s.frames = static_cast<int>(c.get_int("sequences.frames"));
+  s.seed = static_cast<uint64_t>(c.get_int("sequences.seed"));
+  s.intrinsics =
+      core::scaled_intrinsics(s.intrinsics, static_cast<int>(c.get_int("sequences.width")),
+                              static_cast<int>(c.get_int("sequences.height")));
+  return s;
+}
+
+}  // namespace sixpack::eval

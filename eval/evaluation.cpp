@@ -1,0 +1,366 @@
+#include "eval/evaluation.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <random>
+
+#include "core/errors.h"
+#include "core/io.h"
+#include "data/categories.h"
+#include "data/sequence_reader.h"
+#include "data/sequences.h"
+#include "eval/eval_config.h"
+#include "eval/icp_baseline.h"
+#include "eval/model_loader.h"
+#include "eval/tracker.h"
+
+namespace sixpack::eval {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+MetricAccumulator MethodResult::overall() const {
+  MetricAccumulator all;
+  for (const auto& [category, acc] : by_category) all.merge(acc);
+  return all;
+}
+
+namespace {
+
+// One method as the evaluation drives it, whatever its kind.
+class MethodTracker {
+ public:
+  virtual ~MethodTracker() = default;
+  virtual TrackResult init(const data::SequenceFrame& frame, const core::Pose& pose,
+                           const Eigen::Vector3d& extents) = 0;
+  virtual TrackResult track(const data::SequenceFrame& frame) = 0;
+};
+
+class SixPackMethod : public MethodTracker {
+ public:
+  SixPackMethod(const LoadedModel& model, const core::Intrinsics& k, const TrackerOptions& options,
+                uint64_t seed)
+      : tracker_(*model.net, model.settings, k, options, seed) {}
+  TrackResult init(const data::SequenceFrame& f, const core::Pose& pose,
+                   const Eigen::Vector3d& extents) override {
+    return tracker_.init(f.rgb, f.depth, pose, extents);
+  }
+  TrackResult track(const data::SequenceFrame& f) override { return tracker_.track(f.rgb, f.depth); }
+
+ private:
+  KeypointTracker tracker_;
+};
+
+// Open3D ICP on the points of the search cube around the previous pose.
+class IcpMethod : public MethodTracker {
+ public:
+  IcpMethod(const IcpConfig& icp, int points, const core::Intrinsics& k, uint64_t seed)
+      : icp_(icp), intrinsics_(k), rng_(seed) {
+    crop_.num_points = points;
+    crop_.min_points = icp.min_points;
+    crop_.anchor_grid = 1;
+    crop_.crop_size = 4;
+  }
+  TrackResult init(const data::SequenceFrame& f, const core::Pose& pose,
+                   const Eigen::Vector3d& extents) override {
+    extents_ = extents;
+    const auto points = cloud(f, pose);
+    icp_.init(points, pose);
+    return {pose, points.empty(), {}};
+  }
+  TrackResult track(const data::SequenceFrame& f) override {
+    const auto points = cloud(f, icp_.pose());
+    if (points.empty()) return {icp_.pose(), true, {}};
+    return {icp_.track(points), false, {}};
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> cloud(const data::SequenceFrame& f, const core::Pose& prior) {
+    const auto frame = data::prepare_frame(f.rgb, f.depth, intrinsics_, prior, extents_, crop_, rng_);
+    std::vector<Eigen::Vector3d> points;
+    if (!frame) return points;
+    const auto m = frame->points.matrix();
+    for (int64_t i = 0; i < m.rows(); ++i) {
+      points.push_back(frame->to_camera(m.row(i).transpose().cast<double>()));
+    }
+    return points;
+  }
+
+  IcpTracker icp_;
+  core::Intrinsics intrinsics_;
+  std::mt19937_64 rng_;
+  data::FrameSettings crop_;
+  Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
+};
+
+enum class Group { kMain, kInitSeed, kDropped };
+
+struct RunSpec {
+  std::string method;
+  Group group = Group::kMain;
+  const std::map<std::string, LoadedModel>* models = nullptr;  // null: ICP
+  TrackerOptions options;
+  uint64_t noise_seed = 0;
+  double drop = 0;
+  bool draw = false;
+};
+
+struct Track {
+  const RunSpec* spec = nullptr;
+  size_t run = 0;
+  int instance = 0;  // index into the reader's instances
+  std::string category;
+  bool symmetric = false;
+  std::unique_ptr<MethodTracker> tracker;
+  std::vector<bool> kept;
+  bool started = false;
+  MetricAccumulator metrics;
+  double seconds = 0;
+  int64_t frames = 0;
+};
+
+uint64_t mix(uint64_t a, uint64_t b) {
+  uint64_t x = a * 0x9E3779B97F4A7C15ull ^ (b + 0x632BE59BD9B4E019ull + (a << 6) + (a >> 2));
+  x ^= x >> 31;
+  return x * 0xBF58476D1CE4E5B9ull;
+}
+
+core::Pose noisy_pose(const core::Pose& gt, double noise, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-noise, noise);
+  core::Pose p = gt;
+  for (int i = 0; i < 3; ++i) p.t(i) += u(rng);
+  return p;
+}
+
+std::vector<bool> kept_frames(int n, double drop, uint64_t seed) {
+  std::vector<bool> kept(static_cast<size_t>(n), true);
+  std::vector<int> order(static_cast<size_t>(std::max(n - 1, 0)));
+  for (int i = 1; i < n; ++i) order[static_cast<size_t>(i - 1)] = i;
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  const auto removed = static_cast<size_t>(std::lround(drop * n));
+  for (size_t i = 0; i < std::min(removed, order.size()); ++i) kept[static_cast<size_t>(order[i])] = false;
+  return kept;
+}
+
+void draw_box(cv::Mat& image, const core::Pose& pose, const Eigen::Vector3d& extents,
+              const core::Intrinsics& k, const cv::Scalar& colour) {
+  std::vector<cv::Point> corners;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d local(c & 1 ? 0.5 : -0.5, c & 2 ? 0.5 : -0.5, c & 4 ? 0.5 : -0.5);
+    const Eigen::Vector3d x = pose.apply(local.cwiseProduct(extents));
+    if (x.z() <= 1e-3) return;
+    const Eigen::Vector2d uv = k.project(x);
+    corners.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  }
+  for (int a = 0; a < 8; ++a) {
+    for (int bit = 1; bit < 8; bit <<= 1) {
+      if (!(a & bit)) cv::line(image, corners[a], corners[a | bit], colour, 1, cv::LINE_AA);
+    }
+  }
+}
+
+std::string draw_sample(const data::SequenceFrame& frame, const Track& track,
+                        const TrackResult& result, const data::InstanceAnnotation& gt,
+                        const core::Intrinsics& k, const std::string& out_dir, int scene) {
+  cv::Mat image = frame.rgb.clone();  // RGB
+  draw_box(image, gt.pose, gt.extents, k, cv::Scalar(0, 200, 0));
+  if (!result.lost) draw_box(image, result.pose, gt.extents, k, cv::Scalar(230, 30, 30));
+  for (int i = 0; i < result.keypoints.rows(); ++i) {
+    const Eigen::Vector3d p = result.keypoints.row(i).transpose();
+    if (p.z() <= 1e-3) continue;
+    const Eigen::Vector2d uv = k.project(p);
+    cv::circle(image, cv::Point(static_cast<int>(uv.x()), static_cast<int>(uv.y())), 3,
+               cv::Scalar(255, 220, 0), cv::FILLED, cv::LINE_AA);
+  }
+  cv::Mat bgr;
+  cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uint8_t> png;
+  cv::imencode(".png", bgr, png);
+  const std::string name = fmt::format("frames/{}_scene{}_frame{:04d}.png", track.category, scene,
+                                       frame.index);
+  core::write_bytes_atomic(out_dir + "/" + name, png);
+  return name;
+}
+
+std::map<std::string, LoadedModel> load_models(const core::Config& c, const std::string& prefix,
+                                               std::vector<std::string>& notes) {
+  std::map<std::string, LoadedModel> models;
+  for (const auto& category : data::categories()) {
+    const std::string path = c.get_string(prefix + category.name);
+    if (path.empty()) continue;
+    LoadedModel model = load_model(path);
+    core::check(model.category == category.name, "{}{}: {} was trained on '{}', not '{}'", prefix,
+                category.name, path, model.category, category.name);
+    models.emplace(category.name, std::move(model));
+  }
+  return models;
+}
+
+std::vector<RunSpec> run_specs(const core::Config& c, const std::map<std::string, LoadedModel>& ours,
+                               const std::map<std::string, LoadedModel>& no_anchor) {
+  TrackerOptions base;
+  base.candidate_search = c.get_bool("tracker.candidate_search");
+  base.fixed_reference = c.get_bool("tracker.fixed_reference");
+  base.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
+  const auto seed = static_cast<uint64_t>(c.get_int("seed"));
+  std::vector<RunSpec> specs;
+  if (c.get_bool("methods.icp")) specs.push_back({"ICP", Group::kMain, nullptr, base, seed});
+  if (c.get_bool("methods.no_anchor") && !no_anchor.empty()) {
+    specs.push_back({"no-anchor", Group::kMain, &no_anchor, base, seed});
+  }
+  TrackerOptions no_temporal = base;
+  no_temporal.temporal = false;
+  if (c.get_bool("methods.ours_no_temporal")) {
+    specs.push_back({"ours w/o temporal", Group::kMain, &ours, no_temporal, seed});
+  }
+  if (c.get_bool("methods.ours")) {
+    specs.push_back({"ours", Group::kMain, &ours, base, seed, 0.0, true});
+    for (int64_t k = 1; k <= c.get_int("robustness.seeds"); ++k) {
+      specs.push_back({fmt::format("ours, init seed {}", k), Group::kInitSeed, &ours, base,
+                       mix(seed, static_cast<uint64_t>(k))});
+    }
+    const double drop = c.get_double("robustness.drop_fraction");
+    if (drop > 0) {
+      specs.push_back({"ours, dropped frames", Group::kDropped, &ours, base, seed, drop});
+    }
+  }
+  return specs;
+}
+
+std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressFn& progress) {
+  const std::string root = c.get_string("sequences.root");
+  const bool present = fs::is_directory(root) && [&] {
+    for (const auto& e : fs::directory_iterator(root)) {
+      if (fs::exists(e.path() / "intrinsics.txt")) return true;
+    }
+    return false;
+  }();
+  if (!present) {
+    core::check(c.get_bool("sequences.generate"),
+                "{}: no test sequences here and sequences.generate is false", root);
+    data::make_sequences(sequence_settings(c), root, progress);
+  }
+  return data::list_sequences(root);
+}
+
+}  // namespace
+
+EvalResults evaluate(const core::Config& c, const std::string& out_dir, const ProgressFn& progress) {
+  EvalResults results;
+  const auto ours = load_models(c, "models.", results.notes);
+  const auto no_anchor = load_models(c, "no_anchor.", results.notes);
+  core::check(!ours.empty(), "eval: no models.<category> given: nothing to evaluate");
+  for (const auto& category : data::categories()) {
+    if (ours.count(category.name)) results.categories.push_back(category.name);
+    if (ours.count(category.name) && c.get_bool("methods.no_anchor") &&
+        !no_anchor.count(category.name)) {
+      results.notes.push_back(fmt::format("no-anchor: no model for {} (no_anchor.{} empty)",
+                                          category.name, category.name));
+    }
+  }
+  const std::vector<RunSpec> specs = run_specs(c, ours, no_anchor);
+  std::vector<MethodResult> methods(specs.size());
+  for (size_t i = 0; i < specs.size(); ++i) methods[i].name = specs[i].method;
+
+  const auto scenes = ensure_sequences(c, progress);
+  const auto max_frames = static_cast<int>(c.get_int("sequences.max_frames"));
+  IcpConfig icp;
+  icp.max_correspondence = c.get_double("icp.max_correspondence");
+  icp.max_iterations = static_cast<int>(c.get_int("icp.max_iterations"));
+  icp.voxel = c.get_double("icp.voxel");
+  const auto icp_points = static_cast<int>(c.get_int("icp.points"));
+  const auto samples_per_category = static_cast<int>(c.get_int("report.sample_frames"));
+  const double noise = c.get_double("init.noise");
+
+  std::vector<data::SequenceReader> readers;
+  int64_t total_frames = 0;
+  for (const auto& dir : scenes) {
+    readers.emplace_back(dir);
+    total_frames += max_frames > 0 ? std::min(max_frames, readers.back().size()) : readers.back().size();
+  }
+  int64_t done_frames = 0;
+  for (size_t s = 0; s < readers.size(); ++s) {
+    const auto& reader = readers[s];
+    const int n = max_frames > 0 ? std::min(max_frames, reader.size()) : reader.size();
+    std::vector<Track> tracks;
+    for (size_t r = 0; r < specs.size(); ++r) {
+      for (size_t i = 0; i < reader.instances().size(); ++i) {
+        const auto& info = reader.instances()[i];
+        const auto& category = data::category_by_id(info.category_id);
+        if (!ours.count(category.name)) continue;
+        const RunSpec& spec = specs[r];
+        const uint64_t track_seed = mix(mix(spec.noise_seed, s), static_cast<uint64_t>(info.instance_id));
+        Track t;
+        t.spec = &spec;
+        t.run = r;
+        t.instance = static_cast<int>(i);
+        t.category = category.name;
+        t.symmetric = category.symmetric;
+        if (spec.models == nullptr) {
+          t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed);
+        } else if (spec.models->count(category.name)) {
+          t.tracker = std::make_unique<SixPackMethod>(spec.models->at(category.name),
+                                                      reader.intrinsics(), spec.options, track_seed);
+        } else {
+          continue;
+        }
+        t.kept = spec.drop > 0 ? kept_frames(n, spec.drop, track_seed) : std::vector<bool>(n, true);
+        tracks.push_back(std::move(t));
+      }
+    }
+    std::map<std::string, int> drawn;
+    for (int f = 0; f < n; ++f) {
+      const data::SequenceFrame frame = reader.frame(f);
+      for (auto& t : tracks) {
+        if (!t.kept[static_cast<size_t>(f)]) continue;
+        const auto& gt = frame.instances[static_cast<size_t>(t.instance)];
+        const auto start = Clock::now();
+        const TrackResult r =
+            t.started ? t.tracker->track(frame)
+                      : t.tracker->init(frame, noisy_pose(gt.pose, noise, mix(t.spec->noise_seed, s * 1000 + t.instance)),
+                                        gt.extents);
+        t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+        ++t.frames;
+        t.started = true;
+        FrameResult fr;
+        if (!r.lost) fr.predicted = r.pose;
+        fr.gt = gt.pose;
+        fr.extents = gt.extents;
+        fr.symmetric = t.symmetric;
+        t.metrics.add(fr);
+        const int every = samples_per_category > 0 ? std::max(1, n / samples_per_category) : 0;
+        if (t.spec->draw && every > 0 && s == 0 && f % every == every / 2 &&
+            drawn[t.category] < samples_per_category) {
+          ++drawn[t.category];
+          results.samples.push_back(
+              {t.category, draw_sample(frame, t, r, gt, reader.intrinsics(), out_dir, static_cast<int>(s) + 1)});
+        }
+      }
+      if (progress) progress(++done_frames, total_frames);
+    }
+    for (auto& t : tracks) {
+      MethodResult& m = methods[t.run];
+      m.by_category[t.category].merge(t.metrics);
+      m.seconds += t.seconds;
+      m.frames += t.frames;
+    }
+  }
+  for (size_t r = 0; r < specs.size(); ++r) {
+    switch (specs[r].group) {
+      case Group::kMain: results.methods.push_back(std::move(methods[r])); break;
+      case Group::kInitSeed: results.init_seeds.push_back(std::move(methods[r])); break;
+      case Group::kDropped: results.dropped_frames.push_back(std::move(methods[r])); break;
+    }
+  }
+  results.sequences = static_cast<int>(readers.size());
+  results.drop_fraction = c.get_double("robustness.drop_fraction");
+  return results;
+}
+
+}  // namespace sixpack::eval

@@ -1,0 +1,44 @@
+#pragma once
+// `sixpack eval`: tracks every instance of the held-out sequences with each method from the same
+// noisy initial poses and scores them (the structure of the paper's Table I and Fig. 5).
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config.h"
+#include "eval/metrics.h"
+
+namespace sixpack::eval {
+
+struct MethodResult {
+  std::string name;  // "ICP", "no-anchor", "ours w/o temporal", "ours"
+  std::map<std::string, MetricAccumulator> by_category;
+  int64_t frames = 0;
+  double seconds = 0;  // time inside init/track (frame preparation + network + pose)
+  double frames_per_second() const { return seconds > 0 ? frames / seconds : 0.0; }
+  MetricAccumulator overall() const;
+};
+
+struct SampleImage {
+  std::string category, path;  // path relative to the report directory
+};
+
+struct EvalResults {
+  std::vector<MethodResult> methods;         // the main table, in column order
+  std::vector<MethodResult> init_seeds;      // ours with other initial-noise seeds
+  std::vector<MethodResult> dropped_frames;  // ours on sequences with frames removed (0 or 1)
+  std::vector<std::string> categories;       // evaluated, in NOCS order
+  std::vector<SampleImage> samples;
+  std::vector<std::string> notes;  // what was skipped and why
+  int sequences = 0;
+  double drop_fraction = 0;
+};
+
+using ProgressFn = std::function<void(int64_t done, int64_t total)>;
+
+// Runs the evaluation described by `config` (eval/eval_config.h); sample images go to out_dir.
+EvalResults evaluate(const core::Config& config, const std::string& out_dir,
+                     const ProgressFn& progress = {});
+
+}  // namespace sixpack::eval

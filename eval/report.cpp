@@ -1,0 +1,154 @@
+#include "eval/report.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/io.h"
+#include "core/svg_plot.h"
+
+namespace sixpack::eval {
+
+namespace {
+
+std::string number(double v, int digits = 1) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
+}
+
+// One Table I block: rows 5°5cm / IoU25 / R_err / T_err, a column per method.
+std::string table_block(const std::string& title, const std::vector<Summary>& columns) {
+  std::string s;
+  auto row = [&](const char* name, auto value) {
+    s += fmt::format("| {} | {} |", title, name);
+    for (const auto& c : columns) s += " " + value(c) + " |";
+    s += "\n";
+  };
+  row("5°5cm (%)", [](const Summary& c) { return number(c.percent_5deg_5cm); });
+  row("IoU25 (%)", [](const Summary& c) { return number(c.percent_iou25); });
+  row("R_err (°)", [](const Summary& c) { return number(c.rotation_deg_iou25); });
+  row("T_err (cm)", [](const Summary& c) { return number(c.translation_cm_iou25); });
+  row("R_err all (°)", [](const Summary& c) { return number(c.rotation_deg_all); });
+  row("T_err all (cm)", [](const Summary& c) { return number(c.translation_cm_all); });
+  row("lost (%)", [](const Summary& c) {
+    return number(c.frames > 0 ? 100.0 * static_cast<double>(c.lost) / static_cast<double>(c.frames) : NAN);
+  });
+  return s;
+}
+
+std::string main_table(const EvalResults& r) {
+  std::string s = "| category | metric |";
+  for (const auto& m : r.methods) s += " " + m.name + " |";
+  s += "\n|---|---|";
+  for (size_t i = 0; i < r.methods.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& category : r.categories) {
+    std::vector<Summary> columns;
+    for (const auto& m : r.methods) {
+      const auto it = m.by_category.find(category);
+      columns.push_back(it != m.by_category.end() ? it->second.summary() : Summary{});
+    }
+    s += table_block(category, columns);
+  }
+  std::vector<Summary> overall;
+  for (const auto& m : r.methods) overall.push_back(m.overall().summary());
+  return s + table_block("**overall**", overall);
+}
+
+nlohmann::json method_json(const MethodResult& m) {
+  nlohmann::json j = {{"name", m.name},
+                      {"frames", m.frames},
+                      {"seconds", m.seconds},
+                      {"frames_per_second", m.frames_per_second()},
+                      {"overall", m.overall().summary().to_json()}};
+  for (const auto& [category, acc] : m.by_category) j["categories"][category] = acc.summary().to_json();
+  return j;
+}
+
+std::string stability_svg(const EvalResults& r) {
+  std::vector<core::PlotSeries> series;
+  for (const auto& m : r.methods) {
+    core::PlotSeries p{m.name, {}, {}};
+    const Summary s = m.overall().summary();
+    for (size_t x = 0; x < s.stability.size(); ++x) {
+      p.x.push_back(static_cast<double>(x));
+      p.y.push_back(s.stability[x]);
+    }
+    series.push_back(std::move(p));
+  }
+  core::PlotOptions o;
+  o.title = "stability: 5°5cm over frames [x, END]";
+  o.x_label = "start frame x";
+  o.y_label = "5°5cm (%)";
+  o.y_min = 0;
+  o.y_max = 100;
+  return core::line_plot_svg(series, o);
+}
+
+std::string robustness_section(const EvalResults& r) {
+  std::string s = "## Robustness\n\n";
+  if (r.init_seeds.empty() && r.dropped_frames.empty()) return s + "Not run (robustness.* off).\n\n";
+  const MethodResult* ours = nullptr;
+  for (const auto& m : r.methods) {
+    if (m.name == "ours") ours = &m;
+  }
+  s += "| run | 5°5cm (%) | IoU25 (%) | R_err (°) | T_err (cm) |\n|---|---|---|---|---|\n";
+  auto line = [&](const std::string& name, const Summary& x) {
+    s += fmt::format("| {} | {} | {} | {} | {} |\n", name, number(x.percent_5deg_5cm),
+                     number(x.percent_iou25), number(x.rotation_deg_iou25),
+                     number(x.translation_cm_iou25));
+  };
+  std::vector<Summary> seeds;
+  if (ours) seeds.push_back(ours->overall().summary());
+  for (const auto& m : r.init_seeds) seeds.push_back(m.overall().summary());
+  if (!seeds.empty()) {
+    double a = 0, b = 0;
+    for (const auto& x : seeds) a += x.percent_5deg_5cm, b += x.percent_iou25;
+    for (size_t i = 0; i < seeds.size(); ++i) line(fmt::format("initial-noise seed {}", i), seeds[i]);
+    s += fmt::format("| **mean over {} seeds** | {} | {} | | |\n", seeds.size(),
+                     number(a / static_cast<double>(seeds.size())),
+                     number(b / static_cast<double>(seeds.size())));
+  }
+  for (const auto& m : r.dropped_frames) {
+    line(fmt::format("{:.0f} % of frames dropped", 100 * r.drop_fraction), m.overall().summary());
+  }
+  return s + "\n";
+}
+
+}  // namespace
+
+void write_report(const EvalResults& r, const std::string& out_dir, const std::string& context) {
+  std::string md = "# sixpack evaluation report\n\n" + context + "\n\n";
+  md += fmt::format("{} held-out sequences; categories: {}.\n\n", r.sequences,
+                    fmt::join(r.categories, ", "));
+  md += "## Table I: tracking accuracy\n\nR_err / T_err are means over frames with IoU > 25 % (the "
+        "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
+        "failures in 5°5cm and IoU25.\n\n";
+  md += main_table(r) + "\n";
+  md += "## Stability (Fig. 5)\n\n![stability](stability.svg)\n\n";
+  md += robustness_section(r);
+  md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
+  for (const auto& m : r.methods) md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
+  md += "\n";
+  if (!r.samples.empty()) {
+    md += "## Sample frames (green: GT box, red: ours, yellow: keypoints)\n\n";
+    for (const auto& sample : r.samples) md += fmt::format("![{}]({})\n", sample.category, sample.path);
+    md += "\n";
+  }
+  if (!r.notes.empty()) {
+    md += "## Notes\n\n";
+    for (const auto& n : r.notes) md += "- " + n + "\n";
+  }
+  nlohmann::json j = {{"context", context}, {"sequences", r.sequences}, {"categories", r.categories},
+                      {"notes", r.notes}, {"drop_fraction", r.drop_fraction}};
+  for (const auto& m : r.methods) j["methods"].push_back(method_json(m));
+  for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m));
+  for (const auto& m : r.dropped_frames) j["robustness"]["dropped_frames"].push_back(method_json(m));
+  for (const auto& s : r.samples) j["samples"].push_back({{"category", s.category}, {"path", s.path}});
+  core::write_text_atomic(out_dir + "/stability.svg", stability_svg(r));
+  core::write_text_atomic(out_dir + "/report.json", j.dump(2) + "\n");
+  core::write_text_atomic(out_dir + "/report.md", md);
+}
+
+}  // namespace sixpack::eval

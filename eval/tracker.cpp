@@ -1,0 +1,138 @@
+#include "eval/tracker.h"
+
+#include <limits>
+
+#include "autograd/variable.h"
+#include "core/kabsch.h"
+
+namespace sixpack::eval {
+
+Keypoints anchor_keypoints_camera(const models::SixPackNet<float>::Output& output,
+                                  const core::PreparedFrame& frame, int anchor) {
+  const auto& kp = output.keypoints.value();  // [N, K, 3]
+  const int64_t k = kp.size(1);
+  Keypoints out(k, 3);
+  for (int64_t i = 0; i < k; ++i) {
+    const float* p = kp.data() + (anchor * k + i) * 3;
+    out.row(i) = frame.to_camera(Eigen::Vector3d(p[0], p[1], p[2])).transpose();
+  }
+  return out;
+}
+
+double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion) {
+  double total = 0;
+  for (int i = 0; i < from.rows(); ++i) {
+    total += (motion.apply(from.row(i).transpose()) - to.row(i).transpose()).norm();
+  }
+  return from.rows() > 0 ? total / static_cast<double>(from.rows()) : 0.0;
+}
+
+KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
+                                 const data::FrameSettings& settings,
+                                 const core::Intrinsics& intrinsics, const TrackerOptions& options,
+                                 uint64_t seed)
+    : net_(net), settings_(settings), intrinsics_(intrinsics), options_(options), rng_(seed) {}
+
+std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat& rgb,
+                                                                  const cv::Mat& depth,
+                                                                  const core::Pose& prior,
+                                                                  bool centre_anchor) {
+  const auto frame = data::prepare_frame(rgb, depth, intrinsics_, prior, extents_, settings_, rng_);
+  if (!frame) return std::nullopt;
+  autograd::NoGradGuard no_grad;
+  const auto output = net_.forward(*frame);
+  const auto& confidence = output.confidence.value();
+  int anchor = 0;
+  if (centre_anchor) {
+    anchor = static_cast<int>(confidence.numel() / 2);  // the middle of the G^3 grid
+  } else {
+    confidence.array().maxCoeff(&anchor);
+  }
+  return Detection{anchor_keypoints_camera(output, *frame, anchor), prior};
+}
+
+std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(
+    const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior) {
+  std::optional<Detection> best;
+  double best_residual = std::numeric_limits<double>::infinity();
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        core::Pose candidate = prior;
+        candidate.t += search_step_ * Eigen::Vector3d(dx, dy, dz);
+        auto detection = detect(rgb, depth, candidate, false);
+        if (!detection) continue;
+        const core::Pose motion = core::kabsch(reference_, detection->keypoints);
+        const double residual = keypoint_residual(reference_, detection->keypoints, motion);
+        if (residual < best_residual) {
+          best_residual = residual;
+          best = std::move(detection);
+        }
+      }
+    }
+  }
+  if (best) search_step_ = std::max(10.0 * best_residual, 0.002);
+  return best;
+}
+
+TrackResult KeypointTracker::init(const cv::Mat& rgb, const cv::Mat& depth,
+                                  const core::Pose& initial, const Eigen::Vector3d& extents) {
+  extents_ = extents;
+  velocity_ = core::Pose::identity();
+  pose_ = initial;
+  need_reference_ = true;
+  // Refinement: move the pose to the keypoint centroid T times; keep the round whose pose lay
+  // closest to the centroid it produced (the most self-consistent one).
+  core::Pose prior = initial;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (int round = 0; round < options_.init_rounds; ++round) {
+    const auto detection = detect(rgb, depth, prior, round == 0);
+    if (!detection) break;
+    const Eigen::Vector3d centroid = detection->keypoints.colwise().mean().transpose();
+    const double gap = (centroid - prior.t).norm();
+    if (gap < best_gap) {
+      best_gap = gap;
+      pose_ = prior;
+      reference_ = detection->keypoints;
+      need_reference_ = false;
+    }
+    prior.t = centroid;
+  }
+  reference_pose_ = pose_;
+  return TrackResult{pose_, need_reference_, reference_};
+}
+
+TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
+  pose_ = predicted;
+  need_reference_ = true;
+  return TrackResult{pose_, true, Keypoints()};
+}
+
+TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
+  const core::Pose predicted = options_.temporal ? velocity_ * pose_ : pose_;
+  std::optional<Detection> detection = options_.candidate_search && !need_reference_
+                                           ? detect_with_search(rgb, depth, predicted)
+                                           : detect(rgb, depth, predicted, false);
+  if (!detection) return extrapolate(predicted);
+  if (need_reference_) {
+    // Re-acquired after a lost stretch: these keypoints become the reference at the prediction.
+    pose_ = predicted;
+    reference_ = detection->keypoints;
+    reference_pose_ = pose_;
+    need_reference_ = false;
+    return TrackResult{pose_, false, reference_};
+  }
+  // Keypoints move with the object: current = motion * reference (camera frame).
+  const core::Pose motion = core::kabsch(reference_, detection->keypoints);
+  const core::Pose previous = pose_;
+  pose_ = motion * reference_pose_;
+  if (!pose_.R.allFinite() || !pose_.t.allFinite()) return extrapolate(predicted);
+  velocity_ = pose_ * previous.inverse();
+  if (!options_.fixed_reference) {
+    reference_ = detection->keypoints;
+    reference_pose_ = pose_;
+  }
+  return TrackResult{pose_, false, detection->keypoints};
+}
+
+}  // namespace sixpack::eval

@@ -1,0 +1,79 @@
+#pragma once
+// The 6-PACK tracker (paper, Model section): refine the given initial pose by moving it to the
+// keypoint centroid T times, then per frame place the anchor cube at a constant-velocity
+// prediction, generate keypoints and get the inter-frame motion from the previous and current
+// keypoints by Kabsch. Also usable as a library: init(frame, pose, extents) / track(frame).
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <random>
+
+#include "core/camera.h"
+#include "core/se3.h"
+#include "data/frame_preparation.h"
+#include "models/sixpack_net.h"
+
+namespace sixpack::eval {
+
+using Keypoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // [K, 3], camera metres
+
+struct TrackerOptions {
+  bool temporal = true;           // constant-velocity prediction; off: previous pose as prior
+  bool candidate_search = false;  // the released code's 27 translation candidates per frame
+  bool fixed_reference = false;   // keep frame 0's keypoints as the reference (else consecutive)
+  int init_rounds = 10;           // T of the initial refinement
+};
+
+struct TrackResult {
+  core::Pose pose;
+  bool lost = false;  // too few depth points in the search volume: pose extrapolated
+  Keypoints keypoints;
+};
+
+class KeypointTracker {
+ public:
+  KeypointTracker(const models::SixPackNet<float>& net, const data::FrameSettings& settings,
+                  const core::Intrinsics& intrinsics, const TrackerOptions& options, uint64_t seed);
+
+  // rgb: CV_8UC3 RGB, depth: CV_32F metres. Never throws for lack of data; never returns NaN.
+  TrackResult init(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& initial,
+                   const Eigen::Vector3d& extents);
+  TrackResult track(const cv::Mat& rgb, const cv::Mat& depth);
+
+ private:
+  struct Detection {
+    Keypoints keypoints;
+    core::Pose prior;
+  };
+  // Keypoints of the frame with the search cube at `prior`: of the most confident anchor, or of
+  // the centre anchor (first frame, as the released code). nullopt when the cube is empty.
+  std::optional<Detection> detect(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior,
+                                  bool centre_anchor);
+  // Best of 27 translation candidates around `prior` by Kabsch residual to the reference.
+  std::optional<Detection> detect_with_search(const cv::Mat& rgb, const cv::Mat& depth,
+                                              const core::Pose& prior);
+  TrackResult extrapolate(const core::Pose& predicted);
+
+  const models::SixPackNet<float>& net_;
+  data::FrameSettings settings_;
+  core::Intrinsics intrinsics_;
+  TrackerOptions options_;
+  std::mt19937_64 rng_;
+  Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
+
+  core::Pose pose_;             // last estimate
+  core::Pose velocity_;         // last inter-frame change (camera frame)
+  core::Pose reference_pose_;   // pose at which reference_ was observed
+  Keypoints reference_;         // keypoints matched against the next frame's
+  double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)
+  bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
+};
+
+// Keypoints [K, 3] of anchor `anchor` of a network output, in camera metres.
+Keypoints anchor_keypoints_camera(const models::SixPackNet<float>::Output& output,
+                                  const core::PreparedFrame& frame, int anchor);
+// Mean distance between corresponding keypoints after applying `motion` to `from`.
+double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion);
+
+}  // namespace sixpack::eval

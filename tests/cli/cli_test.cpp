@@ -1,0 +1,84 @@
+// The sixpack command as a user meets it: bad configs exit 2 with a message naming the file, line
+// and key, and write nothing.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "core/io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome run(const std::string& args) {
+  const std::string command = std::string(SIXPACK_EXE) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  Outcome o;
+  std::array<char, 4096> buffer{};
+  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) o.output += buffer.data();
+  const int status = pipe ? ::pclose(pipe) : -1;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("sixpack_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    sixpack::core::write_text_atomic(path, text);
+    return path;
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {
+  const std::string path = write("bad.yaml", "run:\n  root: " + dir_.string() + "\noptim:\n  lrr: 0.1\n");
+  const Outcome o = run("train " + path);
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find(path + ":4:3: optim.lrr:"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("optim.lr"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "run")) << "nothing may be written for a bad config";
+}
+
+TEST_F(CliTest, WrongTypeExitsTwo) {
+  const std::string path = write("bad.yaml", "schedule:\n  steps: many\n");
+  const Outcome o = run("train " + path);
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find(path + ":2:10: schedule.steps: expected"), std::string::npos) << o.output;
+}
+
+TEST_F(CliTest, UnknownOverrideExitsTwo) {
+  const Outcome o = run("train configs/smoke.yaml train.lr=3e-4");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("override 'train.lr=3e-4'"), std::string::npos) << o.output;
+}
+
+TEST_F(CliTest, PrintConfigShowsResolvedOverride) {
+  const Outcome o = run("train configs/smoke.yaml optim.lr=0.25 --print-config");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("lr: 0.25"), std::string::npos) << o.output;
+}
+
+TEST_F(CliTest, MissingMeshIsAnErrorNamingIt) {
+  const Outcome o = run("render --mesh " + (dir_ / "nope.obj").string() +
+                        " --pose '1 0 0 0 1 0 0 0 1 | 0 0 1' --out " + (dir_ / "out").string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("nope.obj"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace

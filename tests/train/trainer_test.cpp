@@ -1,0 +1,108 @@
+// Training on configs/smoke.yaml: the loss goes down, and an interrupted run resumed from its
+// checkpoint reproduces the uninterrupted run's metrics exactly.
+#include "train/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/errors.h"
+#include "core/io.h"
+#include "train/train_config.h"
+
+namespace sixpack::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+core::Config smoke(const std::string& root, const std::string& name,
+                   std::vector<std::string> overrides = {}) {
+  overrides.push_back("run.root=" + root);
+  overrides.push_back("run.name=" + name);
+  return core::Config::load(train_schema(), "configs/smoke.yaml", overrides);
+}
+
+// metrics.jsonl without the timing fields, which differ between runs.
+std::vector<nlohmann::json> metrics(const std::string& run_dir) {
+  std::istringstream in(core::read_text(run_dir + "/metrics.jsonl"));
+  std::vector<nlohmann::json> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    auto j = nlohmann::json::parse(line);
+    j.erase("wall_s");
+    j.erase("pairs_per_s");
+    lines.push_back(j);
+  }
+  return lines;
+}
+
+class TrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = (fs::temp_directory_path() / ("sixpack_train_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  std::string root_;
+};
+
+TEST_F(TrainerTest, LossDecreasesOnSmokeConfig) {
+  TrainOptions options;
+  options.quiet = true;
+  const TrainResult r = train(smoke(root_, "loss", {"schedule.steps=150", "schedule.log_every=30",
+                                                    "schedule.checkpoint_every=150"}),
+                              options);
+  EXPECT_EQ(r.steps, 150);
+  EXPECT_LT(r.last_loss, 0.9 * r.first_loss) << "first " << r.first_loss << " last " << r.last_loss;
+  EXPECT_TRUE(fs::exists(r.run_dir + "/best.safetensors"));
+  EXPECT_TRUE(fs::exists(r.run_dir + "/loss.svg"));
+  EXPECT_TRUE(fs::exists(r.run_dir + "/config.yaml"));
+}
+
+TEST_F(TrainerTest, ResumeAfterInterruptionMatchesUninterruptedRun) {
+  TrainOptions quiet;
+  quiet.quiet = true;
+  train(smoke(root_, "whole"), quiet);
+
+  // Interrupted after 6 steps: checkpoints exist at step 4 only, metrics were logged to step 6
+  // (as after a kill -9 between checkpoints); resuming truncates to the checkpoint and replays.
+  TrainOptions interrupted = quiet;
+  interrupted.stop_after = 6;
+  train(smoke(root_, "split"), interrupted);
+  TrainOptions resume = quiet;
+  resume.resume_dir = root_ + "/split";
+  const TrainResult r = train(load_run_config(root_ + "/split"), resume);
+  EXPECT_EQ(r.steps, 20);
+
+  const auto a = metrics(root_ + "/whole");
+  const auto b = metrics(root_ + "/split");
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "line " << i;
+}
+
+TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
+  TrainOptions options;
+  options.quiet = true;
+  options.stop_after = 4;
+  train(smoke(root_, "run"), options);
+  options.resume_dir = root_ + "/run";
+  try {
+    train(smoke(root_, "run", {"optim.lr=0.5"}), options);
+    FAIL() << "expected an error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("was trained with config"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
+  TrainOptions options;
+  options.quiet = true;
+  options.stop_after = 4;
+  train(smoke(root_, "run"), options);
+  EXPECT_THROW(train(smoke(root_, "run"), options), core::Error);
+}
+
+}  // namespace
+}  // namespace sixpack::train

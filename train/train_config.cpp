@@ -1,0 +1,113 @@
+#include "train/train_config.h"
+
+#include <numbers>
+
+#include "data/categories.h"
+
+namespace sixpack::train {
+
+namespace {
+core::ConfigSchema make_schema() {
+  core::ConfigSchema s;
+  const std::vector<std::string> categories = {"bottle", "bowl", "camera", "can", "laptop", "mug"};
+  s.add_int("seed", 1, 0, INT64_MAX, "master seed: instances, pairs, weights, order");
+  s.add_string("run.name", "run", {}, "run directory name under run.root");
+  s.add_string("run.root", "runs", {}, "folder holding run directories");
+  s.add_string("data.category", "mug", categories, "category trained");
+  s.add_int("data.instances.train", 16, 1, 100000, "procedural training instances");
+  s.add_int("data.instances.val", 2, 1, 100000, "held-out validation instances");
+  s.add_int("data.instances.test", 2, 1, 100000, "held-out test instances (eval sequences)");
+  s.add_string("data.manifest", "", {},
+               "instance manifest JSON (e.g. ShapeNet OBJs); empty: procedural instances");
+  s.add_int("data.instance_seed", 1, 0, INT64_MAX, "master seed of the procedural instances");
+  s.add_int("data.workers", 1, 0, 64, "pair-rendering threads (0: render on the training thread)");
+  s.add_int("data.queue", 16, 1, 4096, "pairs buffered ahead of the trainer");
+  s.add_int("data.image.width", 640, 32, 4096, "rendered image width (NOCS camera scaled)");
+  s.add_int("data.image.height", 480, 32, 4096, "rendered image height");
+  s.add_bool("data.depth_noise", true, "depth-sensor noise model on training frames");
+  s.add_double("data.point_noise", 0.003, 0, 0.1, "Gaussian point noise, metres");
+  s.add_double("data.motion.max_angle_deg", 18, 0, 180, "relative motion: Euler U(+-a) per axis");
+  s.add_double("data.motion.max_translation", 0.05, 0, 1, "relative motion: U(+-t) per axis, m");
+  s.add_double("data.prior_jitter", 0.02, 0, 0.5, "prior = GT + U(+-j) per axis, metres");
+  s.add_int("frame.num_points", 500, 8, 100000, "M: points sampled in the search cube");
+  s.add_int("frame.min_points", 50, 1, 100000, "fewer observed points: no object here");
+  s.add_int("frame.anchor_grid", 5, 1, 15, "G: G^3 anchors (1: the no-anchor ablation)");
+  s.add_int("frame.crop_size", 64, 8, 1024, "S: RGB crop size, a multiple of 4");
+  s.add_double("frame.cube_factor", 1.3, 1.0, 4.0, "search cube side / longest box side");
+  s.add_int("model.num_keypoints", 8, 2, 64, "K");
+  s.add_int("model.rgb_features", 32, 1, 512, "per-pixel colour feature size");
+  s.add_bool("model.recentred_pooling", false, "released code's re-centred pooling (ablation)");
+  s.add_int("model.width_divisor", 1, 1, 64, "divides hidden widths (tests only)");
+  // The released code weighs its anchor term by 4 but sums it over the N anchors in metres; the
+  // paper's (1/N) mean in cube units is about N * scale / 4 ~ 12x smaller, so 50 restores the
+  // released code's balance between attention and keypoints.
+  s.add_double("loss.anc", 50, 0, 1000, "weight of the anchor loss (1/N mean, cube units)");
+  s.add_double("loss.mvc", 3, 0, 1000, "weight of the multi-view consistency loss");
+  s.add_double("loss.cen", 1, 0, 1000, "weight of the centroid loss");
+  s.add_double("loss.rot", 0.2, 0, 1000, "weight of the rotation loss");
+  s.add_double("loss.sil", 3, 0, 1000, "weight of the silhouette loss");
+  s.add_double("loss.sep", 1, 0, 1000, "weight of the separation loss");
+  s.add_double("loss.tra", 1, 0, 1000, "weight of the translation loss");
+  s.add_double("loss.theta_scale", 0.01, 0, 100, "scale of rho's angle (symmetric classes)");
+  s.add_string("optim.name", "adam", {"adam", "sgd"}, "optimiser");
+  s.add_double("optim.lr", 1e-4, 0, 10, "learning rate");
+  s.add_double("optim.momentum", 0.9, 0, 1, "SGD momentum");
+  s.add_double("optim.weight_decay", 0, 0, 1, "L2 weight decay");
+  s.add_int("optim.accumulate", 8, 1, 4096, "pairs whose gradients make one step");
+  s.add_double("optim.clip_norm", 10, 0, 1e9, "gradient-norm clip (0: off)");
+  s.add_int("schedule.steps", 1000, 1, 100000000, "optimiser steps");
+  s.add_int("schedule.log_every", 10, 1, 1000000, "steps between metrics.jsonl lines");
+  s.add_int("schedule.val_every", 100, 1, 1000000, "steps between validations");
+  s.add_int("schedule.val_pairs", 32, 1, 100000, "validation pairs (fixed, val instances)");
+  s.add_int("schedule.checkpoint_every", 100, 1, 1000000, "steps between checkpoints");
+  s.add_int("schedule.keep_checkpoints", 3, 1, 1000, "step checkpoints kept");
+  return s;
+}
+}  // namespace
+
+const core::ConfigSchema& train_schema() {
+  static const core::ConfigSchema schema = make_schema();
+  return schema;
+}
+
+data::FrameSettings frame_settings(const core::Config& c) {
+  data::FrameSettings f;
+  f.num_points = static_cast<int>(c.get_int("frame.num_points"));
+  f.min_points = static_cast<int>(c.get_int("frame.min_points"));
+  f.anchor_grid = static_cast<int>(c.get_int("frame.anchor_grid"));
+  f.crop_size = static_cast<int>(c.get_int("frame.crop_size"));
+  f.cube_factor = c.get_double("frame.cube_factor");
+  f.point_noise = c.get_double("data.point_noise");
+  return f;
+}
+
+models::NetConfig net_config(const core::Config& c) {
+  models::NetConfig n;
+  n.crop_size = static_cast<int>(c.get_int("frame.crop_size"));
+  n.rgb_features = static_cast<int>(c.get_int("model.rgb_features"));
+  n.num_keypoints = static_cast<int>(c.get_int("model.num_keypoints"));
+  n.recentred_pooling = c.get_bool("model.recentred_pooling");
+  n.width_divisor = static_cast<int>(c.get_int("model.width_divisor"));
+  return n;
+}
+
+data::PairConfig pair_config(const core::Config& c, const std::string& split) {
+  data::PairConfig p;
+  p.category_id = data::category_by_name(c.get_string("data.category")).id;
+  p.split = data::split_from_name(split);
+  p.instances.manifest = c.get_string("data.manifest");
+  p.instances.master_seed = static_cast<uint64_t>(c.get_int("data.instance_seed"));
+  p.instances.counts = {static_cast<int>(c.get_int("data.instances.train")),
+                        static_cast<int>(c.get_int("data.instances.val")),
+                        static_cast<int>(c.get_int("data.instances.test"))};
+  p.intrinsics = core::scaled_intrinsics(p.intrinsics, static_cast<int>(c.get_int("data.image.width")),
+                                         static_cast<int>(c.get_int("data.image.height")));
+  p.frame = frame_settings(c);
+  p.depth_noise.enabled = c.get_bool("data.depth_noise");
+  p.max_rotation = c.get_double("data.motion.max_angle_deg") * std::numbers::pi / 180.0;
+  p.max_translation = c.get_double("data.motion.max_translation");
+  p.prior_jitter = c.get_double("data.prior_jitter");
+  return p;
+}
+
+}  // namespace sixpack::train

@@ -1,0 +1,21 @@
+#pragma once
+// The schema of `sixpack train` configs (configs/*.yaml) and its translation into the plain
+// settings structs of data/, models/ and losses/.
+#include <string>
+
+#include "core/config.h"
+#include "data/frame_preparation.h"
+#include "data/training_pairs.h"
+#include "models/net_config.h"
+
+namespace sixpack::train {
+
+// Every key a training config may hold, with defaults (the paper's released-code values).
+const core::ConfigSchema& train_schema();
+
+data::FrameSettings frame_settings(const core::Config& config);
+models::NetConfig net_config(const core::Config& config);
+// Pairs of the category's instances of `split` ("train" or "val").
+data::PairConfig pair_config(const core::Config& config, const std::string& split);
+
+}  // namespace sixpack::train

@@ -1,0 +1,363 @@
+#include "train/trainer.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <variant>
+
+#include "autograd/ops.h"
+#include "autograd/optimizers.h"
+#include "core/errors.h"
+#include "core/io.h"
+#include "core/svg_plot.h"
+#include "data/pair_queue.h"
+#include "losses/pair_loss.h"
+#include "models/sixpack_net.h"
+#include "train/checkpoint.h"
+#include "train/train_config.h"
+
+namespace sixpack::train {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using Net = models::SixPackNet<float>;
+using Terms = losses::LossTerms<float>;
+
+namespace {
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The two optimisers behind one interface.
+class Optimizer {
+ public:
+  Optimizer(const core::Config& c, const std::vector<autograd::Var<float>>& params)
+      : impl_(make(c, params)) {}
+  void step() {
+    std::visit([](auto& o) { o.step(); }, impl_);
+  }
+  float lr() const {
+    return std::visit([](const auto& o) { return o.lr(); }, impl_);
+  }
+  std::map<std::string, core::Tensor<float>> state(const std::vector<std::string>& names) const {
+    return std::visit([&](const auto& o) { return o.state(names); }, impl_);
+  }
+  void load_state(const std::map<std::string, core::Tensor<float>>& state,
+                  const std::vector<std::string>& names) {
+    std::visit([&](auto& o) { o.load_state(state, names); }, impl_);
+  }
+
+ private:
+  using Impl = std::variant<autograd::Adam<float>, autograd::Sgd<float>>;
+  static Impl make(const core::Config& c, const std::vector<autograd::Var<float>>& params) {
+    const auto lr = static_cast<float>(c.get_double("optim.lr"));
+    const auto wd = static_cast<float>(c.get_double("optim.weight_decay"));
+    if (c.get_string("optim.name") == "adam") {
+      return autograd::Adam<float>(params, {lr, 0.9f, 0.999f, 1e-8f, wd});
+    }
+    const auto momentum = static_cast<float>(c.get_double("optim.momentum"));
+    return autograd::Sgd<float>(params, {lr, momentum, wd});
+  }
+  Impl impl_;
+};
+
+losses::LossConfig loss_config(const core::Config& c) {
+  losses::LossConfig l;
+  l.weights.anchor = c.get_double("loss.anc");
+  l.weights.mvc = c.get_double("loss.mvc");
+  l.weights.centroid = c.get_double("loss.cen");
+  l.weights.rotation = c.get_double("loss.rot");
+  l.weights.silhouette = c.get_double("loss.sil");
+  l.weights.separation = c.get_double("loss.sep");
+  l.weights.translation = c.get_double("loss.tra");
+  l.theta_scale = c.get_double("loss.theta_scale");
+  return l;
+}
+
+Terms pair_terms(const Net& net, const core::TrainingPair& pair, const losses::LossConfig& lc) {
+  std::array<losses::FramePrediction<float>, 2> predictions;
+  for (int f = 0; f < 2; ++f) {
+    const auto out = net.forward(pair.frames[f]);
+    predictions[f] = {out.confidence, out.keypoints};
+  }
+  return losses::pair_losses(predictions, pair, lc);
+}
+
+// Loss terms in logging order.
+const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>>& term_fields() {
+  static const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>> fields = {
+      {"anchor", &Terms::anchor},         {"mvc", &Terms::mvc},
+      {"translation", &Terms::translation}, {"rotation", &Terms::rotation},
+      {"separation", &Terms::separation}, {"silhouette", &Terms::silhouette},
+      {"centroid", &Terms::centroid},     {"total", &Terms::total}};
+  return fields;
+}
+
+// Running means of the loss terms over a logging window.
+struct Window {
+  std::map<std::string, double> sums;
+  int64_t pairs = 0;
+  double grad_norm_sum = 0;
+  int64_t steps = 0;
+
+  void add(const Terms& t) {
+    for (const auto& [name, field] : term_fields()) sums[name] += (t.*field).value()[0];
+    ++pairs;
+  }
+  double mean(const std::string& name) const {
+    const auto it = sums.find(name);
+    return pairs > 0 && it != sums.end() ? it->second / static_cast<double>(pairs) : 0.0;
+  }
+};
+
+// Names the first non-finite loss term, or returns empty.
+std::string non_finite_term(const Terms& t) {
+  for (const auto& [name, field] : term_fields()) {
+    if (!std::isfinite((t.*field).value()[0])) return name;
+  }
+  return {};
+}
+
+void truncate_metrics(const std::string& path, int64_t last_step) {
+  if (!fs::exists(path)) return;
+  std::istringstream in(core::read_text(path));
+  std::string kept, line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.contains("step")) continue;  // a torn last line after kill -9
+    if (j["step"].get<int64_t>() <= last_step) kept += line + "\n";
+  }
+  core::write_text_atomic(path, kept);
+}
+
+void write_loss_plot(const std::string& run_dir) {
+  std::istringstream in(core::read_text(run_dir + "/metrics.jsonl"));
+  core::PlotSeries train{"train total", {}, {}}, val{"validation score", {}, {}};
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;
+    if (j.contains("total")) {
+      train.x.push_back(j["step"].get<double>());
+      train.y.push_back(j["total"].get<double>());
+    } else if (j.contains("val_score")) {
+      val.x.push_back(j["step"].get<double>());
+      val.y.push_back(j["val_score"].get<double>());
+    }
+  }
+  core::PlotOptions options;
+  options.title = "training loss";
+  options.x_label = "step";
+  options.y_label = "loss (log)";
+  options.log_y = true;
+  core::write_text_atomic(run_dir + "/loss.svg", core::line_plot_svg({train, val}, options));
+}
+
+class Progress {
+ public:
+  Progress(bool quiet, int64_t total, int64_t start)
+      : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0), total_(total), start_step_(start) {}
+
+  void update(int64_t step, double loss, double pairs_per_second, bool logged) {
+    if (quiet_ || (!tty_ && !logged)) return;
+    const double elapsed = seconds_since(start_);
+    const double done = static_cast<double>(step - start_step_);
+    const double eta = done > 0 ? elapsed / done * static_cast<double>(total_ - step) : 0.0;
+    const std::string text = fmt::format("step {}/{}  {:.1f} pairs/s  loss {:.4f}  ETA {:.0f}s",
+                                         step, total_, pairs_per_second, loss, eta);
+    if (tty_) {
+      fmt::print(stderr, "\r{:<79}", text);
+      if (step == total_) fmt::print(stderr, "\n");
+    } else {
+      fmt::print(stderr, "{}\n", text);
+    }
+  }
+
+ private:
+  bool quiet_, tty_;
+  int64_t total_, start_step_;
+  Clock::time_point start_ = Clock::now();
+};
+
+// Resume replays the log windows exactly only if a checkpoint never splits one.
+void validate_schedule(const core::Config& c) {
+  const int64_t log_every = c.get_int("schedule.log_every");
+  const int64_t ckpt_every = c.get_int("schedule.checkpoint_every");
+  core::check(ckpt_every % log_every == 0,
+              "config: schedule.checkpoint_every ({}) must be a multiple of schedule.log_every ({})",
+              ckpt_every, log_every);
+}
+
+struct ValidationScore {
+  double score = 0;  // the released code's: 4 anchor + 3 mvc + centroid + 0.2 rotation
+  std::map<std::string, double> terms;
+};
+
+ValidationScore validate(const Net& net, const std::vector<core::TrainingPair>& pairs,
+                         const losses::LossConfig& lc) {
+  autograd::NoGradGuard no_grad;
+  Window window;
+  ValidationScore result;
+  for (const auto& pair : pairs) {
+    const Terms terms = pair_terms(net, pair, lc);
+    window.add(terms);
+    result.score += terms.validation;
+  }
+  result.score /= static_cast<double>(std::max<size_t>(pairs.size(), 1));
+  for (const auto& [name, field] : term_fields()) result.terms[name] = window.mean(name);
+  return result;
+}
+
+// The fixed validation set: pairs of the held-out val instances, from their own seed stream.
+std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
+  const int64_t count = c.get_int("schedule.val_pairs");
+  data::PairQueue queue(pair_config(c, "val"), static_cast<uint64_t>(c.get_int("seed")), 0, count,
+                        std::max<int>(1, static_cast<int>(c.get_int("data.workers"))));
+  std::vector<core::TrainingPair> pairs;
+  while (auto pair = queue.next()) pairs.push_back(std::move(*pair));
+  return pairs;
+}
+
+}  // namespace
+
+core::Config load_run_config(const std::string& run_dir) {
+  return core::Config::load(train_schema(), run_dir + "/config.yaml");
+}
+
+TrainResult train(const core::Config& config, const TrainOptions& options) {
+  const auto wall_start = Clock::now();
+  const std::string run_dir = options.resume_dir.empty()
+                                  ? config.get_string("run.root") + "/" + config.get_string("run.name")
+                                  : options.resume_dir;
+  validate_schedule(config);
+  const bool resuming = !options.resume_dir.empty();
+  if (!resuming) {
+    core::check(!fs::exists(run_dir + "/latest"),
+                "{}: a run already exists here; resume it with --resume {} or pick another "
+                "run.name",
+                run_dir, run_dir);
+  }
+  fs::create_directories(run_dir + "/checkpoints");
+  config.save(run_dir + "/config.yaml");
+
+  const auto seed = static_cast<uint64_t>(config.get_int("seed"));
+  Net net(net_config(config), seed);
+  const auto params = net.parameters().all();
+  const auto& names = net.parameters().names();
+  Optimizer optimizer(config, params);
+  RunState state;
+  if (resuming) {
+    state = load_checkpoint(latest_checkpoint(run_dir), config, net.parameters(),
+                            [&](const auto& s) { optimizer.load_state(s, names); });
+    truncate_metrics(run_dir + "/metrics.jsonl", state.step);
+  }
+
+  const int64_t total_steps = config.get_int("schedule.steps");
+  const int64_t accumulate = config.get_int("optim.accumulate");
+  const int64_t log_every = config.get_int("schedule.log_every");
+  const int64_t val_every = config.get_int("schedule.val_every");
+  const int64_t ckpt_every = config.get_int("schedule.checkpoint_every");
+  const auto workers = static_cast<int>(config.get_int("data.workers"));
+  const auto capacity = static_cast<int>(config.get_int("data.queue"));
+  const auto clip = static_cast<float>(config.get_double("optim.clip_norm"));
+  const losses::LossConfig lc = loss_config(config);
+
+  const std::vector<core::TrainingPair> val_pairs = validation_pairs(config);
+  data::PairQueue queue(pair_config(config, "train"), seed, state.step * accumulate,
+                        (total_steps - state.step) * accumulate, workers, capacity);
+
+  std::ofstream metrics(run_dir + "/metrics.jsonl", std::ios::app);
+  core::check(metrics.good(), "{}/metrics.jsonl: cannot open for appending", run_dir);
+  Progress progress(options.quiet, total_steps, state.step);
+  TrainResult result;
+  result.run_dir = run_dir;
+  Window window;
+  double data_wait = 0;
+  const int64_t first_step = state.step;
+  auto window_start = Clock::now();
+  bool first_window = true;
+
+  while (state.step < total_steps &&
+         (options.stop_after == 0 || state.step - first_step < options.stop_after)) {
+    net.parameters().zero_grad();
+    for (int64_t i = 0; i < accumulate; ++i) {
+      const auto wait_start = Clock::now();
+      const auto pair = queue.next();
+      data_wait += seconds_since(wait_start);
+      core::check(pair.has_value(), "train: the pair queue ended early at step {}", state.step);
+      Terms terms = pair_terms(net, *pair, lc);
+      const std::string bad = non_finite_term(terms);
+      if (!bad.empty()) {
+        save_diagnostic(run_dir, state, net.parameters(), config);
+        core::fail("train: loss term '{}' is not finite at step {} (pair {}); diagnostic "
+                   "checkpoint saved in {}/checkpoints",
+                   bad, state.step, state.step * accumulate + i, run_dir);
+      }
+      window.add(terms);
+      autograd::backward(autograd::scale(terms.total, 1.0f / static_cast<float>(accumulate)));
+    }
+    const float grad_norm = autograd::clip_grad_norm(params, clip > 0 ? clip : INFINITY);
+    if (!std::isfinite(grad_norm)) {
+      save_diagnostic(run_dir, state, net.parameters(), config);
+      core::fail("train: gradient norm is not finite at step {}; diagnostic checkpoint saved in "
+                 "{}/checkpoints",
+                 state.step, run_dir);
+    }
+    optimizer.step();
+    ++state.step;
+    window.grad_norm_sum += grad_norm;
+    ++window.steps;
+
+    const bool log_now = state.step % log_every == 0 || state.step == total_steps;
+    const double window_seconds = seconds_since(window_start);
+    const double pairs_per_second =
+        window_seconds > 0 ? static_cast<double>(window.pairs) / window_seconds : 0.0;
+    if (log_now) {
+      nlohmann::json line = {{"step", state.step}};
+      for (const auto& [name, field] : term_fields()) line[name] = window.mean(name);
+      line["lr"] = optimizer.lr();
+      line["grad_norm"] = window.grad_norm_sum / static_cast<double>(window.steps);
+      line["pairs_per_s"] = pairs_per_second;
+      line["wall_s"] = seconds_since(wall_start);
+      metrics << line.dump() << "\n" << std::flush;
+      if (first_window) result.first_loss = window.mean("total");
+      first_window = false;
+      result.last_loss = window.mean("total");
+      window = Window();
+      window_start = Clock::now();
+    }
+    progress.update(state.step, result.last_loss, pairs_per_second, log_now);
+
+    if (state.step % val_every == 0 || state.step == total_steps) {
+      const ValidationScore score = validate(net, val_pairs, lc);
+      const bool best = score.score < state.best_validation;
+      if (best) state.best_validation = score.score;
+      nlohmann::json line = {{"step", state.step}, {"val_score", score.score}, {"best", best}};
+      for (const auto& [name, value] : score.terms) line["val_" + name] = value;
+      metrics << line.dump() << "\n" << std::flush;
+      if (best) save_weights(run_dir + "/best.safetensors", state, net.parameters(), config);
+    }
+    if (state.step % ckpt_every == 0 || state.step == total_steps) {
+      save_checkpoint(run_dir, state, net.parameters(), optimizer.state(names), config);
+      write_loss_plot(run_dir);
+    }
+  }
+  result.steps = state.step;
+  result.best_validation = state.best_validation;
+  result.seconds = seconds_since(wall_start);
+  const double trained_pairs = static_cast<double>((state.step - first_step) * accumulate);
+  result.pairs_per_second = result.seconds > 0 ? trained_pairs / result.seconds : 0.0;
+  result.data_wait_fraction = result.seconds > 0 ? data_wait / result.seconds : 0.0;
+  return result;
+}
+
+}  // namespace sixpack::train
