@@ -150,15 +150,15 @@ void accumulate_grad(Node<T>& x, const Tensor<T>& g) {
   }
 }
 
-#define SIXPACK_INSTANTIATE(T)                                                                \
-  template struct Node<T>;                                                                    \
-  template class Var<T>;                                                                      \
-  template Var<T> make_result(const char*, Tensor<T>, std::vector<Var<T>>,                    \
-                              std::function<void(Node<T>&)>);                                 \
-  template void backward(const Var<T>&);                                                      \
-  template void backward(const Var<T>&, const Tensor<T>&);                                    \
-  template size_t tape_size<T>();                                                             \
-  template void clear_tape<T>();                                                              \
+#define SIXPACK_INSTANTIATE(T)                                             \
+  template struct Node<T>;                                                 \
+  template class Var<T>;                                                   \
+  template Var<T> make_result(const char*, Tensor<T>, std::vector<Var<T>>, \
+                              std::function<void(Node<T>&)>);              \
+  template void backward(const Var<T>&);                                   \
+  template void backward(const Var<T>&, const Tensor<T>&);                 \
+  template size_t tape_size<T>();                                          \
+  template void clear_tape<T>();                                           \
   template void accumulate_grad(Node<T>&, const Tensor<T>&);
 
 SIXPACK_INSTANTIATE(float)

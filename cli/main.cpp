@@ -1,9 +1,9 @@
 // sixpack: the command-line entry point. Subcommands parse arguments, load and validate configs
 // (a config error exits 2 before any work), and call the libraries.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -54,12 +54,13 @@ class ProgressBar {
     if (total <= 0) return;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+    const double eta =
+        done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
     const int percent = static_cast<int>(100 * done / total);
     if (tty_) {
       const int filled = percent * 30 / 100;
-      fmt::print(stderr, "\r{} [{:<30}] {}/{} {:3d}%  ETA {:.0f}s ", label_, std::string(filled, '#'),
-                 done, total, percent, eta);
+      fmt::print(stderr, "\r{} [{:<30}] {}/{} {:3d}%  ETA {:.0f}s ", label_,
+                 std::string(filled, '#'), done, total, percent, eta);
       if (done == total) fmt::print(stderr, "\n");
     } else if (percent / 5 != last_ / 5 || done == total) {
       fmt::print(stderr, "{}: {}/{} ({}%), ETA {:.0f}s\n", label_, done, total, percent, eta);
@@ -76,8 +77,7 @@ class ProgressBar {
 
 int run_train(const std::string& path, const std::vector<std::string>& overrides,
               const std::string& resume, bool print_config, bool quiet) {
-  const std::string config_path =
-      resume.empty() || !path.empty() ? path : resume + "/config.yaml";
+  const std::string config_path = resume.empty() || !path.empty() ? path : resume + "/config.yaml";
   const core::Config config = load_config(train::train_schema(), config_path, overrides);
   if (print_config) {
     fmt::print("{}", config.to_yaml(core::Config::Comments::kDocs));
@@ -87,10 +87,11 @@ int run_train(const std::string& path, const std::vector<std::string>& overrides
   options.resume_dir = resume;
   options.quiet = quiet;
   const train::TrainResult r = train::train(config, options);
-  fmt::print("trained {} steps in {:.1f} s ({:.1f} pairs/s, data wait {:.0f} %); loss {:.4f} -> {:.4f}; "
-             "best validation {:.4f}\nrun: {}\n",
-             r.steps, r.seconds, r.pairs_per_second, 100 * r.data_wait_fraction, r.first_loss,
-             r.last_loss, r.best_validation, r.run_dir);
+  fmt::print(
+      "trained {} steps in {:.1f} s ({:.1f} pairs/s, data wait {:.0f} %); loss {:.4f} -> {:.4f}; "
+      "best validation {:.4f}\nrun: {}\n",
+      r.steps, r.seconds, r.pairs_per_second, 100 * r.data_wait_fraction, r.first_loss, r.last_loss,
+      r.best_validation, r.run_dir);
   return 0;
 }
 
@@ -101,9 +102,9 @@ int run_eval(const std::string& path, const std::vector<std::string>& overrides)
   config.save(out + "/config.yaml");
   ProgressBar bar("eval");
   const eval::EvalResults results = eval::evaluate(config, out, std::ref(bar));
-  eval::write_report(results, out,
-                     fmt::format("Config: `{}` (hash {}).", path.empty() ? "defaults" : path,
-                                 config.hash()));
+  eval::write_report(
+      results, out,
+      fmt::format("Config: `{}` (hash {}).", path.empty() ? "defaults" : path, config.hash()));
   fmt::print("report: {}/report.md\n", out);
   return 0;
 }
@@ -112,9 +113,9 @@ int run_data_make(const std::string& path, const std::vector<std::string>& overr
                   const std::string& out, int64_t pairs) {
   const core::Config config = load_config(train::train_schema(), path, overrides);
   ProgressBar bar("pairs");
-  data::make_dataset(train::pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")),
-                     pairs, std::max<int>(1, static_cast<int>(config.get_int("data.workers"))), out,
-                     std::ref(bar));
+  data::make_dataset(
+      train::pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), pairs,
+      std::max<int>(1, static_cast<int>(config.get_int("data.workers"))), out, std::ref(bar));
   fmt::print("dataset: {} ({} pairs)\n", out, pairs);
   return 0;
 }
@@ -201,18 +202,22 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
   eval_cmd->add_option("overrides", overrides, "key=value overrides");
 
-  auto* track_cmd = app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
+  auto* track_cmd =
+      app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
   track_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
   track_cmd->add_option("--sequence", sequence, "scene folder in the NOCS layout")->required();
   track_cmd->add_option("--instance", instance, "instance id (meta files)");
-  track_cmd->add_option("--init-pose", init_pose, "initial pose: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
+  track_cmd->add_option("--init-pose", init_pose,
+                        "initial pose: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
   track_cmd->add_option("--out", out, "pose file (default: stdout)");
   track_cmd->add_flag("--no-temporal", no_temporal, "previous pose as prior");
 
   auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
   render_cmd->add_option("--mesh", mesh, "OBJ/PLY/STL/OFF/glTF file")->required();
-  render_cmd->add_option("--pose", pose, "camera from object: 'R | t' (12 numbers) or 4x4 (16)")->required();
-  render_cmd->add_option("--intrinsics", intrinsics, "fx fy cx cy width height file (default: NOCS REAL275)");
+  render_cmd->add_option("--pose", pose, "camera from object: 'R | t' (12 numbers) or 4x4 (16)")
+      ->required();
+  render_cmd->add_option("--intrinsics", intrinsics,
+                         "fx fy cx cy width height file (default: NOCS REAL275)");
   render_cmd->add_option("--out", out, "output folder")->required();
 
   auto* data_cmd = app.add_subcommand("data", "make datasets");

@@ -1,4 +1,5 @@
-# Full per-category training of 6-PACK for 'camera' (the paper's released-code settings).
+# Full per-category training of 6-PACK for 'camera': the released code's pairs, sizes and
+# accumulation; 320x240 renders and 2.5k steps at lr 2e-4 so it fits ~25 min on 2 cores.
 # sixpack train configs/camera.yaml
 seed: 1
 run:
@@ -10,11 +11,14 @@ data:
     val: 2
     test: 2
   workers: 1
+  image:
+    width: 320
+    height: 240
 optim:
-  lr: 1.0e-4
+  lr: 2.0e-4
   accumulate: 8
 schedule:
-  steps: 3000
+  steps: 2500
   log_every: 20
   val_every: 250
   val_pairs: 32

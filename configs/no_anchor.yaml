@@ -9,10 +9,15 @@ data:
   instances:
     train: 24
   workers: 1
+  image:
+    width: 320
+    height: 240
 frame:
   anchor_grid: 1
+optim:
+  lr: 2.0e-4
 schedule:
-  steps: 3000
+  steps: 2500
   log_every: 20
   val_every: 250
   checkpoint_every: 100

@@ -17,18 +17,9 @@ Intrinsics load_intrinsics(const std::string& path) {
   int line_no = 0;
   while (std::getline(lines, line)) {
     ++line_no;
-    line = line.substr(0, line.find('#'));
-    std::istringstream in(line);
-    std::string token;
-    while (in >> token) {
-      try {
-        size_t used = 0;
-        v.push_back(std::stod(token, &used));
-        check(used == token.size(), "");
-      } catch (const std::exception&) {
-        fail("{}:{}: '{}' is not a number", path, line_no, token);
-      }
-    }
+    const auto numbers =
+        parse_numbers(line.substr(0, line.find('#')), fmt::format("{}:{}", path, line_no));
+    v.insert(v.end(), numbers.begin(), numbers.end());
   }
   check(v.size() == 6, "{}: expected 6 numbers 'fx fy cx cy width height', got {}", path, v.size());
   Intrinsics k{v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5])};
@@ -44,8 +35,9 @@ Intrinsics scaled_intrinsics(const Intrinsics& k, int width, int height) {
 }
 
 void save_intrinsics(const Intrinsics& k, const std::string& path) {
-  write_text_atomic(path, fmt::format("# fx fy cx cy width height\n{:.9g} {:.9g} {:.9g} {:.9g} {} {}\n",
-                                      k.fx, k.fy, k.cx, k.cy, k.width, k.height));
+  write_text_atomic(
+      path, fmt::format("# fx fy cx cy width height\n{:.9g} {:.9g} {:.9g} {:.9g} {} {}\n", k.fx,
+                        k.fy, k.cx, k.cy, k.width, k.height));
 }
 
 }  // namespace sixpack::core

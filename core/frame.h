@@ -12,13 +12,13 @@
 namespace sixpack::core {
 
 struct PreparedFrame {
-  Tensor<float> points;               // [M, 3] normalised
-  Tensor<float> rgb;                  // [3, S, S] crop, ImageNet mean/std normalised
-  std::vector<int64_t> pixel_index;   // [M] row-major index v * S + u of each point in the crop
-  Tensor<float> anchors;              // [N, 3] = G^3 grid over [-1, 1]^3 (G = 1: the centre)
-  double scale = 1.0;                 // half side of the search cube, metres
-  Pose prior;                         // pose of the cube (camera from cube)
-  int observed_points = 0;            // depth points found in the cube before resampling
+  Tensor<float> points;              // [M, 3] normalised
+  Tensor<float> rgb;                 // [3, S, S] crop, ImageNet mean/std normalised
+  std::vector<int64_t> pixel_index;  // [M] row-major index v * S + u of each point in the crop
+  Tensor<float> anchors;             // [N, 3] = G^3 grid over [-1, 1]^3 (G = 1: the centre)
+  double scale = 1.0;                // half side of the search cube, metres
+  Pose prior;                        // pose of the cube (camera from cube)
+  int observed_points = 0;           // depth points found in the cube before resampling
 
   // Camera-frame metres of a normalised point: prior.R * (scale * p) + prior.t.
   Eigen::Vector3d to_camera(const Eigen::Vector3d& p) const { return prior.apply(scale * p); }
@@ -30,9 +30,9 @@ struct PreparedFrame {
 // One training sample: two frames of one instance with known poses (frame 0 = t-1, frame 1 = t).
 struct TrainingPair {
   PreparedFrame frames[2];
-  Pose gt_pose[2];                    // camera from object (NOCS canonical frame), each frame
-  int category = 0;                   // index into data::categories()
-  bool symmetric = false;             // symmetry axis y (bottle, bowl, can)
+  Pose gt_pose[2];         // camera from object (NOCS canonical frame), each frame
+  int category = 0;        // index into data::categories()
+  bool symmetric = false;  // symmetry axis y (bottle, bowl, can)
   Eigen::Vector3d extents = Eigen::Vector3d::Ones();  // tight box size in the object frame, metres
   std::vector<Eigen::Vector3f> surface_samples;       // object frame, metres (silhouette loss)
 };

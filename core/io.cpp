@@ -49,7 +49,8 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
     fs::remove(tmp, ignored);
     throw;
   }
-  fsync_path(target.has_parent_path() ? target.parent_path() : fs::path("."), O_RDONLY | O_DIRECTORY);
+  fsync_path(target.has_parent_path() ? target.parent_path() : fs::path("."),
+             O_RDONLY | O_DIRECTORY);
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
@@ -58,13 +59,31 @@ void write_text_atomic(const std::string& path, const std::string& text) {
 
 void write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes) {
   write_file_atomic(path, [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.write(reinterpret_cast<const char*>(bytes.data()),
+              static_cast<std::streamsize>(bytes.size()));
   });
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& where) {
+  std::istringstream in(text);
+  std::vector<double> numbers;
+  std::string token;
+  while (in >> token) {
+    size_t used = 0;
+    try {
+      numbers.push_back(std::stod(token, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    check(used == token.size() && used > 0, "{}: '{}' is not a number", where, token);
+  }
+  return numbers;
 }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  check(in.good(), "{}: cannot open: {}", path, fs::exists(path) ? std::strerror(errno) : "no such file");
+  check(in.good(), "{}: cannot open: {}", path,
+        fs::exists(path) ? std::strerror(errno) : "no such file");
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();

@@ -14,6 +14,10 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 void write_text_atomic(const std::string& path, const std::string& text);
 void write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes);
 
+// The whitespace-separated numbers of `text`; a token that is not a number is an Error
+// "WHERE: 'token' is not a number".
+std::vector<double> parse_numbers(const std::string& text, const std::string& where);
+
 // Reads a whole file; a missing or unreadable file is an Error naming it.
 std::string read_text(const std::string& path);
 std::vector<uint8_t> read_bytes(const std::string& path);

@@ -11,11 +11,11 @@ namespace sixpack::core {
 
 struct Mesh {
   std::vector<Eigen::Vector3f> positions;
-  std::vector<Eigen::Vector3f> normals;     // per vertex, unit length
-  std::vector<Eigen::Vector3f> colors;      // per vertex diffuse RGB in [0, 1]
-  std::vector<Eigen::Vector2f> uvs;         // per vertex, empty when untextured
-  std::vector<Eigen::Vector3i> triangles;   // vertex indices, counter-clockwise seen from outside
-  cv::Mat texture;                          // CV_8UC3 RGB, empty when untextured
+  std::vector<Eigen::Vector3f> normals;    // per vertex, unit length
+  std::vector<Eigen::Vector3f> colors;     // per vertex diffuse RGB in [0, 1]
+  std::vector<Eigen::Vector2f> uvs;        // per vertex, empty when untextured
+  std::vector<Eigen::Vector3i> triangles;  // vertex indices, counter-clockwise seen from outside
+  cv::Mat texture;                         // CV_8UC3 RGB, empty when untextured
   std::string name;
 
   Eigen::AlignedBox3f bounds() const;

@@ -5,10 +5,10 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/io.h"
 
 namespace sixpack::core {
 
@@ -64,19 +64,9 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
 
 Pose parse_pose(const std::string& text, const std::string& what) {
   std::string cleaned = text;
-  std::replace_if(cleaned.begin(), cleaned.end(), [](char c) { return c == '|' || c == ','; }, ' ');
-  std::istringstream in(cleaned);
-  std::vector<double> v;
-  std::string token;
-  while (in >> token) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(token, &used));
-      check(used == token.size(), "");
-    } catch (const std::exception&) {
-      fail("{}: '{}' is not a number in pose \"{}\"", what, token, text);
-    }
-  }
+  std::replace_if(
+      cleaned.begin(), cleaned.end(), [](char c) { return c == '|' || c == ','; }, ' ');
+  const std::vector<double> v = parse_numbers(cleaned, fmt::format("{} \"{}\"", what, text));
   check(v.size() == 12 || v.size() == 16,
         "{}: a pose needs 12 numbers (R row-major | t) or 16 (4x4), got {}", what, v.size());
   Pose p;
@@ -87,17 +77,17 @@ Pose parse_pose(const std::string& text, const std::string& what) {
   }
   for (double x : v) check(std::isfinite(x), "{}: pose has a non-finite value", what);
   const double orth = (p.R.transpose() * p.R - Eigen::Matrix3d::Identity()).norm();
-  check(orth < 1e-3 && p.R.determinant() > 0, "{}: pose rotation is not a rotation (|R^T R - I| = {:.3g})",
-        what, orth);
+  check(orth < 1e-3 && p.R.determinant() > 0,
+        "{}: pose rotation is not a rotation (|R^T R - I| = {:.3g})", what, orth);
   p.R = nearest_rotation(p.R);
   return p;
 }
 
 std::string format_pose(const Pose& pose) {
-  return fmt::format("{:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} | {:.9g} {:.9g} {:.9g}",
-                     pose.R(0, 0), pose.R(0, 1), pose.R(0, 2), pose.R(1, 0), pose.R(1, 1),
-                     pose.R(1, 2), pose.R(2, 0), pose.R(2, 1), pose.R(2, 2), pose.t(0), pose.t(1),
-                     pose.t(2));
+  return fmt::format(
+      "{:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} | {:.9g} {:.9g} {:.9g}",
+      pose.R(0, 0), pose.R(0, 1), pose.R(0, 2), pose.R(1, 0), pose.R(1, 1), pose.R(1, 2),
+      pose.R(2, 0), pose.R(2, 1), pose.R(2, 2), pose.t(0), pose.t(1), pose.t(2));
 }
 
 }  // namespace sixpack::core

@@ -26,8 +26,8 @@ double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 // Projects any 3x3 matrix onto SO(3) (nearest rotation in the Frobenius norm).
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 
-// Parses a pose written as 16 numbers (row-major 4x4) or 12 numbers "r00 r01 r02 r10 ... r22 | tx ty tz"
-// (the '|' is optional). `what` names the source in errors.
+// Parses a pose written as 16 numbers (row-major 4x4) or 12 numbers "r00 r01 r02 r10 ... r22 | tx
+// ty tz" (the '|' is optional). `what` names the source in errors.
 Pose parse_pose(const std::string& text, const std::string& what);
 // Formats as 12 numbers "R (row-major) | t", the inverse of parse_pose.
 std::string format_pose(const Pose& pose);

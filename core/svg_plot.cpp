@@ -29,10 +29,14 @@ struct Range {
 std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -56,10 +60,12 @@ std::string line_plot_svg(const std::vector<PlotSeries>& series, const PlotOptio
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-      "fill=\"white\"/>\n<text x=\"{}\" y=\"22\" font-size=\"14\" text-anchor=\"middle\">{}</text>\n",
+      "fill=\"white\"/>\n<text x=\"{}\" y=\"22\" font-size=\"14\" "
+      "text-anchor=\"middle\">{}</text>\n",
       options.width, options.height, options.width / 2, escape(options.title));
-  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n",
-                     left, top, w, h);
+  svg += fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#444\"/>\n", left,
+      top, w, h);
   for (int i = 0; i <= 4; ++i) {
     const double fx = xr.lo + (xr.hi - xr.lo) * i / 4, fy = yr.lo + (yr.hi - yr.lo) * i / 4;
     const double label_y = options.log_y ? std::pow(10.0, fy) : fy;
@@ -82,8 +88,9 @@ std::string line_plot_svg(const std::vector<PlotSeries>& series, const PlotOptio
         points += fmt::format("{:.1f},{:.1f} ", px(s.x[j]), py(s.y[j]));
       }
     }
-    svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
-                       colour, points);
+    svg +=
+        fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.5\" points=\"{}\"/>\n",
+                    colour, points);
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"{}\">{}</text>\n", left + 10,
                        top + 16 + 14.0 * i, colour, escape(s.label));
   }

@@ -138,7 +138,7 @@ std::vector<core::Pose> camera_trajectory(const SequenceSettings& settings,
   Wobble eye_wobble(settings.shake, dt), look_wobble(settings.shake, dt);
   std::vector<core::Pose> poses;
   for (int i = 0; i < settings.frames; ++i) {
-    const double s = settings.frames > 1 ? double(i) / (settings.frames - 1) : 0.0;
+    const double s = std::min(1.0, i * dt / settings.trajectory_seconds);
     const Eigen::Vector3d target = centre +
                                    Eigen::Vector3d(look[0].at(s), look[1].at(s), look[2].at(s)) +
                                    look_wobble.step(rng);

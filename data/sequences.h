@@ -20,6 +20,9 @@ struct SequenceSettings {
   int scenes = 6;
   int frames = 300;
   double fps = 30.0;
+  // The camera path is laid out over this many seconds whatever the frame count, so a short
+  // sequence is the start of a long one and moves at the same speed (300 frames at 30 fps).
+  double trajectory_seconds = 10.0;
   core::Intrinsics intrinsics;  // NOCS REAL275 camera
   uint64_t seed = 275;
   InstanceSource instances;  // the test split is annotated; distractors come from train

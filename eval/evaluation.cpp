@@ -1,11 +1,10 @@
 #include "eval/evaluation.h"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "core/errors.h"
@@ -49,7 +48,9 @@ class SixPackMethod : public MethodTracker {
                    const Eigen::Vector3d& extents) override {
     return tracker_.init(f.rgb, f.depth, pose, extents);
   }
-  TrackResult track(const data::SequenceFrame& f) override { return tracker_.track(f.rgb, f.depth); }
+  TrackResult track(const data::SequenceFrame& f) override {
+    return tracker_.track(f.rgb, f.depth);
+  }
 
  private:
   KeypointTracker tracker_;
@@ -80,7 +81,8 @@ class IcpMethod : public MethodTracker {
 
  private:
   std::vector<Eigen::Vector3d> cloud(const data::SequenceFrame& f, const core::Pose& prior) {
-    const auto frame = data::prepare_frame(f.rgb, f.depth, intrinsics_, prior, extents_, crop_, rng_);
+    const auto frame =
+        data::prepare_frame(f.rgb, f.depth, intrinsics_, prior, extents_, crop_, rng_);
     std::vector<Eigen::Vector3d> points;
     if (!frame) return points;
     const auto m = frame->points.matrix();
@@ -144,7 +146,8 @@ std::vector<bool> kept_frames(int n, double drop, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::shuffle(order.begin(), order.end(), rng);
   const auto removed = static_cast<size_t>(std::lround(drop * n));
-  for (size_t i = 0; i < std::min(removed, order.size()); ++i) kept[static_cast<size_t>(order[i])] = false;
+  for (size_t i = 0; i < std::min(removed, order.size()); ++i)
+    kept[static_cast<size_t>(order[i])] = false;
   return kept;
 }
 
@@ -156,7 +159,8 @@ void draw_box(cv::Mat& image, const core::Pose& pose, const Eigen::Vector3d& ext
     const Eigen::Vector3d x = pose.apply(local.cwiseProduct(extents));
     if (x.z() <= 1e-3) return;
     const Eigen::Vector2d uv = k.project(x);
-    corners.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+    corners.emplace_back(static_cast<int>(std::lround(uv.x())),
+                         static_cast<int>(std::lround(uv.y())));
   }
   for (int a = 0; a < 8; ++a) {
     for (int bit = 1; bit < 8; bit <<= 1) {
@@ -182,8 +186,8 @@ std::string draw_sample(const data::SequenceFrame& frame, const Track& track,
   cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
   std::vector<uint8_t> png;
   cv::imencode(".png", bgr, png);
-  const std::string name = fmt::format("frames/{}_scene{}_frame{:04d}.png", track.category, scene,
-                                       frame.index);
+  const std::string name =
+      fmt::format("frames/{}_scene{}_frame{:04d}.png", track.category, scene, frame.index);
   core::write_bytes_atomic(out_dir + "/" + name, png);
   return name;
 }
@@ -202,7 +206,8 @@ std::map<std::string, LoadedModel> load_models(const core::Config& c, const std:
   return models;
 }
 
-std::vector<RunSpec> run_specs(const core::Config& c, const std::map<std::string, LoadedModel>& ours,
+std::vector<RunSpec> run_specs(const core::Config& c,
+                               const std::map<std::string, LoadedModel>& ours,
                                const std::map<std::string, LoadedModel>& no_anchor) {
   TrackerOptions base;
   base.candidate_search = c.get_bool("tracker.candidate_search");
@@ -251,7 +256,8 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
 
 }  // namespace
 
-EvalResults evaluate(const core::Config& c, const std::string& out_dir, const ProgressFn& progress) {
+EvalResults evaluate(const core::Config& c, const std::string& out_dir,
+                     const ProgressFn& progress) {
   EvalResults results;
   const auto ours = load_models(c, "models.", results.notes);
   const auto no_anchor = load_models(c, "no_anchor.", results.notes);
@@ -282,7 +288,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
   int64_t total_frames = 0;
   for (const auto& dir : scenes) {
     readers.emplace_back(dir);
-    total_frames += max_frames > 0 ? std::min(max_frames, readers.back().size()) : readers.back().size();
+    total_frames +=
+        max_frames > 0 ? std::min(max_frames, readers.back().size()) : readers.back().size();
   }
   int64_t done_frames = 0;
   for (size_t s = 0; s < readers.size(); ++s) {
@@ -295,7 +302,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
         const auto& category = data::category_by_id(info.category_id);
         if (!ours.count(category.name)) continue;
         const RunSpec& spec = specs[r];
-        const uint64_t track_seed = mix(mix(spec.noise_seed, s), static_cast<uint64_t>(info.instance_id));
+        const uint64_t track_seed =
+            mix(mix(spec.noise_seed, s), static_cast<uint64_t>(info.instance_id));
         Track t;
         t.spec = &spec;
         t.run = r;
@@ -305,8 +313,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
         if (spec.models == nullptr) {
           t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed);
         } else if (spec.models->count(category.name)) {
-          t.tracker = std::make_unique<SixPackMethod>(spec.models->at(category.name),
-                                                      reader.intrinsics(), spec.options, track_seed);
+          t.tracker = std::make_unique<SixPackMethod>(
+              spec.models->at(category.name), reader.intrinsics(), spec.options, track_seed);
         } else {
           continue;
         }
@@ -323,7 +331,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
         const auto start = Clock::now();
         const TrackResult r =
             t.started ? t.tracker->track(frame)
-                      : t.tracker->init(frame, noisy_pose(gt.pose, noise, mix(t.spec->noise_seed, s * 1000 + t.instance)),
+                      : t.tracker->init(frame,
+                                        noisy_pose(gt.pose, noise,
+                                                   mix(t.spec->noise_seed, s * 1000 + t.instance)),
                                         gt.extents);
         t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
         ++t.frames;
@@ -338,8 +348,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
         if (t.spec->draw && every > 0 && s == 0 && f % every == every / 2 &&
             drawn[t.category] < samples_per_category) {
           ++drawn[t.category];
-          results.samples.push_back(
-              {t.category, draw_sample(frame, t, r, gt, reader.intrinsics(), out_dir, static_cast<int>(s) + 1)});
+          results.samples.push_back({t.category, draw_sample(frame, t, r, gt, reader.intrinsics(),
+                                                             out_dir, static_cast<int>(s) + 1)});
         }
       }
       if (progress) progress(++done_frames, total_frames);
@@ -353,9 +363,15 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir, const Pr
   }
   for (size_t r = 0; r < specs.size(); ++r) {
     switch (specs[r].group) {
-      case Group::kMain: results.methods.push_back(std::move(methods[r])); break;
-      case Group::kInitSeed: results.init_seeds.push_back(std::move(methods[r])); break;
-      case Group::kDropped: results.dropped_frames.push_back(std::move(methods[r])); break;
+      case Group::kMain:
+        results.methods.push_back(std::move(methods[r]));
+        break;
+      case Group::kInitSeed:
+        results.init_seeds.push_back(std::move(methods[r]));
+        break;
+      case Group::kDropped:
+        results.dropped_frames.push_back(std::move(methods[r]));
+        break;
     }
   }
   results.sequences = static_cast<int>(readers.size());

@@ -5,6 +5,8 @@
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 
+#include <omp.h>
+
 #include <algorithm>
 
 namespace sixpack::eval {
@@ -36,6 +38,9 @@ std::optional<core::Pose> register_usable(const std::vector<Eigen::Vector3d>& pr
   if (previous.size() < min_points(config) || current.size() < min_points(config)) {
     return std::nullopt;
   }
+  // Open3D reduces its ICP sums over OpenMP threads in whatever order they finish; one thread
+  // keeps the baseline bit-reproducible (the eval runs one tracker at a time anyway).
+  omp_set_num_threads(1);
   const o3d::geometry::PointCloud source(previous);
   o3d::geometry::PointCloud target(current);
   // Point-to-plane needs normals on the target only; their sign does not matter.

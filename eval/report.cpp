@@ -32,7 +32,8 @@ std::string table_block(const std::string& title, const std::vector<Summary>& co
   row("R_err all (°)", [](const Summary& c) { return number(c.rotation_deg_all); });
   row("T_err all (cm)", [](const Summary& c) { return number(c.translation_cm_all); });
   row("lost (%)", [](const Summary& c) {
-    return number(c.frames > 0 ? 100.0 * static_cast<double>(c.lost) / static_cast<double>(c.frames) : NAN);
+    return number(c.frames > 0 ? 100.0 * static_cast<double>(c.lost) / static_cast<double>(c.frames)
+                               : NAN);
   });
   return s;
 }
@@ -62,7 +63,8 @@ nlohmann::json method_json(const MethodResult& m) {
                       {"seconds", m.seconds},
                       {"frames_per_second", m.frames_per_second()},
                       {"overall", m.overall().summary().to_json()}};
-  for (const auto& [category, acc] : m.by_category) j["categories"][category] = acc.summary().to_json();
+  for (const auto& [category, acc] : m.by_category)
+    j["categories"][category] = acc.summary().to_json();
   return j;
 }
 
@@ -88,7 +90,8 @@ std::string stability_svg(const EvalResults& r) {
 
 std::string robustness_section(const EvalResults& r) {
   std::string s = "## Robustness\n\n";
-  if (r.init_seeds.empty() && r.dropped_frames.empty()) return s + "Not run (robustness.* off).\n\n";
+  if (r.init_seeds.empty() && r.dropped_frames.empty())
+    return s + "Not run (robustness.* off).\n\n";
   const MethodResult* ours = nullptr;
   for (const auto& m : r.methods) {
     if (m.name == "ours") ours = &m;
@@ -105,7 +108,8 @@ std::string robustness_section(const EvalResults& r) {
   if (!seeds.empty()) {
     double a = 0, b = 0;
     for (const auto& x : seeds) a += x.percent_5deg_5cm, b += x.percent_iou25;
-    for (size_t i = 0; i < seeds.size(); ++i) line(fmt::format("initial-noise seed {}", i), seeds[i]);
+    for (size_t i = 0; i < seeds.size(); ++i)
+      line(fmt::format("initial-noise seed {}", i), seeds[i]);
     s += fmt::format("| **mean over {} seeds** | {} | {} | | |\n", seeds.size(),
                      number(a / static_cast<double>(seeds.size())),
                      number(b / static_cast<double>(seeds.size())));
@@ -122,30 +126,38 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   std::string md = "# sixpack evaluation report\n\n" + context + "\n\n";
   md += fmt::format("{} held-out sequences; categories: {}.\n\n", r.sequences,
                     fmt::join(r.categories, ", "));
-  md += "## Table I: tracking accuracy\n\nR_err / T_err are means over frames with IoU > 25 % (the "
-        "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
-        "failures in 5°5cm and IoU25.\n\n";
+  md +=
+      "## Table I: tracking accuracy\n\nR_err / T_err are means over frames with IoU > 25 % (the "
+      "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
+      "failures in 5°5cm and IoU25.\n\n";
   md += main_table(r) + "\n";
   md += "## Stability (Fig. 5)\n\n![stability](stability.svg)\n\n";
   md += robustness_section(r);
   md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
-  for (const auto& m : r.methods) md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
+  for (const auto& m : r.methods)
+    md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
   md += "\n";
   if (!r.samples.empty()) {
     md += "## Sample frames (green: GT box, red: ours, yellow: keypoints)\n\n";
-    for (const auto& sample : r.samples) md += fmt::format("![{}]({})\n", sample.category, sample.path);
+    for (const auto& sample : r.samples)
+      md += fmt::format("![{}]({})\n", sample.category, sample.path);
     md += "\n";
   }
   if (!r.notes.empty()) {
     md += "## Notes\n\n";
     for (const auto& n : r.notes) md += "- " + n + "\n";
   }
-  nlohmann::json j = {{"context", context}, {"sequences", r.sequences}, {"categories", r.categories},
-                      {"notes", r.notes}, {"drop_fraction", r.drop_fraction}};
+  nlohmann::json j = {{"context", context},
+                      {"sequences", r.sequences},
+                      {"categories", r.categories},
+                      {"notes", r.notes},
+                      {"drop_fraction", r.drop_fraction}};
   for (const auto& m : r.methods) j["methods"].push_back(method_json(m));
   for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m));
-  for (const auto& m : r.dropped_frames) j["robustness"]["dropped_frames"].push_back(method_json(m));
-  for (const auto& s : r.samples) j["samples"].push_back({{"category", s.category}, {"path", s.path}});
+  for (const auto& m : r.dropped_frames)
+    j["robustness"]["dropped_frames"].push_back(method_json(m));
+  for (const auto& s : r.samples)
+    j["samples"].push_back({{"category", s.category}, {"path", s.path}});
   core::write_text_atomic(out_dir + "/stability.svg", stability_svg(r));
   core::write_text_atomic(out_dir + "/report.json", j.dump(2) + "\n");
   core::write_text_atomic(out_dir + "/report.md", md);

@@ -8,6 +8,7 @@
 namespace sixpack::eval {
 
 // `context` is a line for the report's header (config, command).
-void write_report(const EvalResults& results, const std::string& out_dir, const std::string& context);
+void write_report(const EvalResults& results, const std::string& out_dir,
+                  const std::string& context);
 
 }  // namespace sixpack::eval

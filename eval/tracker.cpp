@@ -80,13 +80,18 @@ TrackResult KeypointTracker::init(const cv::Mat& rgb, const cv::Mat& depth,
   extents_ = extents;
   velocity_ = core::Pose::identity();
   pose_ = initial;
-  need_reference_ = true;
+  return acquire(rgb, depth, initial, true);
+}
+
+TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
+                                     const core::Pose& start, bool first_frame) {
   // Refinement: move the pose to the keypoint centroid T times; keep the round whose pose lay
   // closest to the centroid it produced (the most self-consistent one).
-  core::Pose prior = initial;
+  core::Pose prior = start;
   double best_gap = std::numeric_limits<double>::infinity();
+  need_reference_ = true;
   for (int round = 0; round < options_.init_rounds; ++round) {
-    const auto detection = detect(rgb, depth, prior, round == 0);
+    const auto detection = detect(rgb, depth, prior, first_frame && round == 0);
     if (!detection) break;
     const Eigen::Vector3d centroid = detection->keypoints.colwise().mean().transpose();
     const double gap = (centroid - prior.t).norm();
@@ -98,12 +103,23 @@ TrackResult KeypointTracker::init(const cv::Mat& rgb, const cv::Mat& depth,
     }
     prior.t = centroid;
   }
+  if (need_reference_) return TrackResult{pose_, true, Keypoints()};
   reference_pose_ = pose_;
-  return TrackResult{pose_, need_reference_, reference_};
+  return TrackResult{pose_, false, reference_};
+}
+
+bool KeypointTracker::implausible(const core::Pose& from, const core::Pose& to) const {
+  const double angle = core::rotation_angle(from.R, to.R);
+  const double shift = (to.t - from.t).norm();  // of the object's centre
+  return (options_.max_step_translation > 0 && shift > options_.max_step_translation) ||
+         (options_.max_step_rotation > 0 && angle > options_.max_step_rotation);
 }
 
 TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
+  // One lost frame continues the motion; after that the pose holds, so an object that stays
+  // hidden is searched for where it was last seen instead of drifting away.
   pose_ = predicted;
+  velocity_ = core::Pose::identity();
   need_reference_ = true;
   return TrackResult{pose_, true, Keypoints()};
 }
@@ -114,20 +130,21 @@ TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
                                            ? detect_with_search(rgb, depth, predicted)
                                            : detect(rgb, depth, predicted, false);
   if (!detection) return extrapolate(predicted);
-  if (need_reference_) {
-    // Re-acquired after a lost stretch: these keypoints become the reference at the prediction.
-    pose_ = predicted;
-    reference_ = detection->keypoints;
-    reference_pose_ = pose_;
-    need_reference_ = false;
-    return TrackResult{pose_, false, reference_};
-  }
+  // Seen again after a lost stretch: re-centre on the object as at the first frame.
+  if (need_reference_) return acquire(rgb, depth, predicted, false);
   // Keypoints move with the object: current = motion * reference (camera frame).
   const core::Pose motion = core::kabsch(reference_, detection->keypoints);
   const core::Pose previous = pose_;
   pose_ = motion * reference_pose_;
   if (!pose_.R.allFinite() || !pose_.t.allFinite()) return extrapolate(predicted);
   velocity_ = pose_ * previous.inverse();
+  if (implausible(previous, pose_)) {
+    pose_ = predicted;
+    velocity_ = core::Pose::identity();
+    reference_ = detection->keypoints;
+    reference_pose_ = pose_;
+    return TrackResult{pose_, false, detection->keypoints};
+  }
   if (!options_.fixed_reference) {
     reference_ = detection->keypoints;
     reference_pose_ = pose_;

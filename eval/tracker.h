@@ -23,6 +23,10 @@ struct TrackerOptions {
   bool candidate_search = false;  // the released code's 27 translation candidates per frame
   bool fixed_reference = false;   // keep frame 0's keypoints as the reference (else consecutive)
   int init_rounds = 10;           // T of the initial refinement
+  // An inter-frame motion beyond these is taken as a keypoint failure, not as motion: the pose
+  // keeps the prediction and the keypoints are re-referenced (0 disables the gate).
+  double max_step_translation = 0.1;  // metres
+  double max_step_rotation = 0.6;     // radians
 };
 
 struct TrackResult {
@@ -53,7 +57,11 @@ class KeypointTracker {
   // Best of 27 translation candidates around `prior` by Kabsch residual to the reference.
   std::optional<Detection> detect_with_search(const cv::Mat& rgb, const cv::Mat& depth,
                                               const core::Pose& prior);
+  // The initial refinement (T rounds to the keypoint centroid) from `start`; sets the reference.
+  TrackResult acquire(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& start,
+                      bool first_frame);
   TrackResult extrapolate(const core::Pose& predicted);
+  bool implausible(const core::Pose& from, const core::Pose& to) const;
 
   const models::SixPackNet<float>& net_;
   data::FrameSettings settings_;

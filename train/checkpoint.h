@@ -22,7 +22,8 @@ struct RunState {
 
 using OptimizerState = std::map<std::string, core::Tensor<float>>;
 
-// checkpoints/step_N.safetensors, then `latest`, then prunes to the newest schedule.keep_checkpoints.
+// checkpoints/step_N.safetensors, then `latest`, then prunes to the newest
+// schedule.keep_checkpoints.
 void save_checkpoint(const std::string& run_dir, const RunState& state,
                      const autograd::ParameterStore<float>& params, const OptimizerState& optimizer,
                      const core::Config& config);

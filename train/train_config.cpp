@@ -100,8 +100,9 @@ data::PairConfig pair_config(const core::Config& c, const std::string& split) {
   p.instances.counts = {static_cast<int>(c.get_int("data.instances.train")),
                         static_cast<int>(c.get_int("data.instances.val")),
                         static_cast<int>(c.get_int("data.instances.test"))};
-  p.intrinsics = core::scaled_intrinsics(p.intrinsics, static_cast<int>(c.get_int("data.image.width")),
-                                         static_cast<int>(c.get_int("data.image.height")));
+  p.intrinsics =
+      core::scaled_intrinsics(p.intrinsics, static_cast<int>(c.get_int("data.image.width")),
+                              static_cast<int>(c.get_int("data.image.height")));
   p.frame = frame_settings(c);
   p.depth_noise.enabled = c.get_bool("data.depth_noise");
   p.max_rotation = c.get_double("data.motion.max_angle_deg") * std::numbers::pi / 180.0;

@@ -94,10 +94,10 @@ Terms pair_terms(const Net& net, const core::TrainingPair& pair, const losses::L
 // Loss terms in logging order.
 const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>>& term_fields() {
   static const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>> fields = {
-      {"anchor", &Terms::anchor},         {"mvc", &Terms::mvc},
+      {"anchor", &Terms::anchor},           {"mvc", &Terms::mvc},
       {"translation", &Terms::translation}, {"rotation", &Terms::rotation},
-      {"separation", &Terms::separation}, {"silhouette", &Terms::silhouette},
-      {"centroid", &Terms::centroid},     {"total", &Terms::total}};
+      {"separation", &Terms::separation},   {"silhouette", &Terms::silhouette},
+      {"centroid", &Terms::centroid},       {"total", &Terms::total}};
   return fields;
 }
 
@@ -192,9 +192,10 @@ class Progress {
 void validate_schedule(const core::Config& c) {
   const int64_t log_every = c.get_int("schedule.log_every");
   const int64_t ckpt_every = c.get_int("schedule.checkpoint_every");
-  core::check(ckpt_every % log_every == 0,
-              "config: schedule.checkpoint_every ({}) must be a multiple of schedule.log_every ({})",
-              ckpt_every, log_every);
+  core::check(
+      ckpt_every % log_every == 0,
+      "config: schedule.checkpoint_every ({}) must be a multiple of schedule.log_every ({})",
+      ckpt_every, log_every);
 }
 
 struct ValidationScore {
@@ -235,9 +236,9 @@ core::Config load_run_config(const std::string& run_dir) {
 
 TrainResult train(const core::Config& config, const TrainOptions& options) {
   const auto wall_start = Clock::now();
-  const std::string run_dir = options.resume_dir.empty()
-                                  ? config.get_string("run.root") + "/" + config.get_string("run.name")
-                                  : options.resume_dir;
+  const std::string run_dir = options.resume_dir.empty() ? config.get_string("run.root") + "/" +
+                                                               config.get_string("run.name")
+                                                         : options.resume_dir;
   validate_schedule(config);
   const bool resuming = !options.resume_dir.empty();
   if (!resuming) {
@@ -298,9 +299,10 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
       const std::string bad = non_finite_term(terms);
       if (!bad.empty()) {
         save_diagnostic(run_dir, state, net.parameters(), config);
-        core::fail("train: loss term '{}' is not finite at step {} (pair {}); diagnostic "
-                   "checkpoint saved in {}/checkpoints",
-                   bad, state.step, state.step * accumulate + i, run_dir);
+        core::fail(
+            "train: loss term '{}' is not finite at step {} (pair {}); diagnostic "
+            "checkpoint saved in {}/checkpoints",
+            bad, state.step, state.step * accumulate + i, run_dir);
       }
       window.add(terms);
       autograd::backward(autograd::scale(terms.total, 1.0f / static_cast<float>(accumulate)));
@@ -308,9 +310,10 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
     const float grad_norm = autograd::clip_grad_norm(params, clip > 0 ? clip : INFINITY);
     if (!std::isfinite(grad_norm)) {
       save_diagnostic(run_dir, state, net.parameters(), config);
-      core::fail("train: gradient norm is not finite at step {}; diagnostic checkpoint saved in "
-                 "{}/checkpoints",
-                 state.step, run_dir);
+      core::fail(
+          "train: gradient norm is not finite at step {}; diagnostic checkpoint saved in "
+          "{}/checkpoints",
+          state.step, run_dir);
     }
     optimizer.step();
     ++state.step;

@@ -46,7 +46,8 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {
-  const std::string path = write("bad.yaml", "run:\n  root: " + dir_.string() + "\noptim:\n  lrr: 0.1\n");
+  const std::string path =
+      write("bad.yaml", "run:\n  root: " + dir_.string() + "\noptim:\n  lrr: 0.1\n");
   const Outcome o = run("train " + path);
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find(path + ":4:3: optim.lrr:"), std::string::npos) << o.output;

@@ -51,9 +51,10 @@ class TrainerTest : public ::testing::Test {
 TEST_F(TrainerTest, LossDecreasesOnSmokeConfig) {
   TrainOptions options;
   options.quiet = true;
-  const TrainResult r = train(smoke(root_, "loss", {"schedule.steps=150", "schedule.log_every=30",
-                                                    "schedule.checkpoint_every=150"}),
-                              options);
+  const TrainResult r =
+      train(smoke(root_, "loss",
+                  {"schedule.steps=150", "schedule.log_every=30", "schedule.checkpoint_every=150"}),
+            options);
   EXPECT_EQ(r.steps, 150);
   EXPECT_LT(r.last_loss, 0.9 * r.first_loss) << "first " << r.first_loss << " last " << r.last_loss;
   EXPECT_TRUE(fs::exists(r.run_dir + "/best.safetensors"));
