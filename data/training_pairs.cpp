@@ -140,7 +140,10 @@ std::optional<core::TrainingPair> PairGenerator::attempt(std::mt19937_64& rng) {
     const cv::Mat depth =
         render::add_depth_noise(frame.depth, config_.intrinsics, config_.depth_noise, rng());
     jitter_colours(frame.rgb, config_.colour, rng);
+    // The tracker's cube sits at the previous estimate, so the object is seen turned and shifted
+    // inside it: perturb the prior's orientation too, or the network never learns to show it.
     core::Pose prior = pair.gt_pose[k];
+    prior.R = prior.R * core::Pose::from_euler(uniform_vector(config_.prior_rotation, rng), {}).R;
     prior.t += uniform_vector(config_.prior_jitter, rng);
     auto prepared = prepare_frame(frame.rgb, depth, config_.intrinsics, prior, pair.extents,
                                   config_.frame, rng);

@@ -29,6 +29,7 @@ core::ConfigSchema make_schema() {
   s.add_double("data.motion.max_angle_deg", 18, 0, 180, "relative motion: Euler U(+-a) per axis");
   s.add_double("data.motion.max_translation", 0.05, 0, 1, "relative motion: U(+-t) per axis, m");
   s.add_double("data.prior_jitter", 0.02, 0, 0.5, "prior = GT + U(+-j) per axis, metres");
+  s.add_double("data.prior_rotation_deg", 18, 0, 180, "prior turned by Euler U(+-a) per axis");
   s.add_int("frame.num_points", 500, 8, 100000, "M: points sampled in the search cube");
   s.add_int("frame.min_points", 50, 1, 100000, "fewer observed points: no object here");
   s.add_int("frame.anchor_grid", 5, 1, 15, "G: G^3 anchors (1: the no-anchor ablation)");
@@ -108,6 +109,7 @@ data::PairConfig pair_config(const core::Config& c, const std::string& split) {
   p.max_rotation = c.get_double("data.motion.max_angle_deg") * std::numbers::pi / 180.0;
   p.max_translation = c.get_double("data.motion.max_translation");
   p.prior_jitter = c.get_double("data.prior_jitter");
+  p.prior_rotation = c.get_double("data.prior_rotation_deg") * std::numbers::pi / 180.0;
   return p;
 }
 

@@ -117,7 +117,9 @@ TEST_F(PairGeneratorTest, MotionAndPriorsWithinTheConfiguredRanges) {
     for (int k = 0; k < 2; ++k) {
       EXPECT_LE((pair.frames[k].prior.t - pair.gt_pose[k].t).cwiseAbs().maxCoeff(),
                 config.prior_jitter + 1e-12);
-      EXPECT_EQ(pair.frames[k].prior.R, pair.gt_pose[k].R);
+      const Eigen::Vector3d turn = euler_xyz(pair.gt_pose[k].R.transpose() * pair.frames[k].prior.R);
+      EXPECT_LE(turn.cwiseAbs().maxCoeff(), config.prior_rotation + 1e-9);
+      EXPECT_GT(turn.norm(), 1e-6);  // the prior is turned, as the tracker's cube would be
       EXPECT_GT(pair.gt_pose[k].t.z(), 0.3);  // in front of the camera
     }
   }

@@ -1,0 +1,82 @@
+// End-to-end tracking speed per object and frame (frame preparation + network + Kabsch) at the
+// default sizes on a rendered 640x480 frame, for 6-PACK and the ICP baseline. Weights are random:
+// the cost does not depend on them. The target is >= 100 frames/s per object on 2 cores.
+#include <benchmark/benchmark.h>
+
+#include "core/allocator.h"
+#include "data/categories.h"
+#include "data/frame_preparation.h"
+#include "data/shape_generator.h"
+#include "eval/icp_baseline.h"
+#include "eval/tracker.h"
+#include "render/renderer.h"
+
+namespace sixpack::eval {
+namespace {
+
+struct Scene {
+  core::Mesh mesh = data::generate_instance(data::category_by_name("mug"), 7);
+  core::Pose pose = core::Pose::from_euler({0.4, 0.3, 0.1}, {0.02, -0.01, 0.7});
+  render::RenderedFrame frame;
+  Eigen::Vector3d extents = mesh.bounds().sizes().cast<double>();
+
+  Scene() {
+    render::Renderer renderer(core::Intrinsics{});
+    render::Scene scene;
+    scene.objects.push_back({&mesh, pose, 1});
+    scene.lights.push_back({});
+    frame = renderer.render(scene);
+  }
+};
+
+const Scene& scene() {
+  static const Scene s;
+  return s;
+}
+
+void BM_SixPackTrack(benchmark::State& state) {
+  core::tune_allocator();
+  const Scene& s = scene();
+  const models::SixPackNet<float> net(models::NetConfig{}, 1);
+  KeypointTracker tracker(net, data::FrameSettings{}, core::Intrinsics{}, TrackerOptions{}, 1);
+  tracker.init(s.frame.rgb, s.frame.depth, s.pose, s.extents);
+  for (auto _ : state) benchmark::DoNotOptimize(tracker.track(s.frame.rgb, s.frame.depth));
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
+                                                      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SixPackTrack)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PrepareFrame(benchmark::State& state) {
+  const Scene& s = scene();
+  std::mt19937_64 rng(1);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(data::prepare_frame(s.frame.rgb, s.frame.depth, core::Intrinsics{},
+                                                 s.pose, s.extents, data::FrameSettings{}, rng));
+  }
+}
+BENCHMARK(BM_PrepareFrame)->Unit(benchmark::kMicrosecond);
+
+void BM_IcpTrack(benchmark::State& state) {
+  const Scene& s = scene();
+  std::mt19937_64 rng(1);
+  data::FrameSettings crop;
+  crop.num_points = 2000;
+  crop.anchor_grid = 1;
+  crop.crop_size = 4;
+  const auto frame = data::prepare_frame(s.frame.rgb, s.frame.depth, core::Intrinsics{}, s.pose,
+                                         s.extents, crop, rng);
+  std::vector<Eigen::Vector3d> cloud;
+  const auto m = frame->points.matrix();
+  for (int64_t i = 0; i < m.rows(); ++i) {
+    cloud.push_back(frame->to_camera(m.row(i).transpose().cast<double>()));
+  }
+  IcpTracker icp;
+  icp.init(cloud, s.pose);
+  for (auto _ : state) benchmark::DoNotOptimize(icp.track(cloud));
+}
+BENCHMARK(BM_IcpTrack)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace sixpack::eval
+
+BENCHMARK_MAIN();
