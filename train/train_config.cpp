@@ -20,6 +20,8 @@ core::ConfigSchema make_schema() {
   s.add_string("data.manifest", "", {},
                "instance manifest JSON (e.g. ShapeNet OBJs); empty: procedural instances");
   s.add_int("data.instance_seed", 1, 0, INT64_MAX, "master seed of the procedural instances");
+  s.add_string("data.dataset", "", {},
+               "pairs folder from `sixpack data make` (same config and seed); empty: render live");
   s.add_int("data.workers", 1, 0, 64, "pair-rendering threads (0: render on the training thread)");
   s.add_int("data.queue", 16, 1, 4096, "pairs buffered ahead of the trainer");
   s.add_int("data.image.width", 640, 32, 4096, "rendered image width (NOCS camera scaled)");

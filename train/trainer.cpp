@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <variant>
@@ -218,6 +219,36 @@ ValidationScore validate(const Net& net, const std::vector<core::TrainingPair>& 
   return result;
 }
 
+// Training pairs in index order: rendered on the fly by the worker pool, or read from a folder
+// written by `sixpack data make` (the same pairs for the same seed; cycled when the run needs
+// more than it holds).
+class PairSource {
+ public:
+  PairSource(const core::Config& c, int64_t first, int64_t count) : next_(first) {
+    const std::string dir = c.get_string("data.dataset");
+    if (!dir.empty()) {
+      reader_.emplace(dir);
+      core::check(reader_->size() > 0, "{}: the dataset holds no pairs", dir);
+      return;
+    }
+    queue_.emplace(pair_config(c, "train"), static_cast<uint64_t>(c.get_int("seed")), first, count,
+                   static_cast<int>(c.get_int("data.workers")),
+                   static_cast<int>(c.get_int("data.queue")));
+  }
+  core::TrainingPair next() {
+    const int64_t index = next_++;
+    if (reader_) return reader_->read(index % reader_->size());
+    auto pair = queue_->next();
+    core::check(pair.has_value(), "train: the pair queue ended early at pair {}", index);
+    return std::move(*pair);
+  }
+
+ private:
+  int64_t next_;
+  std::optional<data::PairQueue> queue_;
+  std::optional<data::DatasetReader> reader_;
+};
+
 // The fixed validation set: pairs of the held-out val instances, from their own seed stream.
 std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
   const int64_t count = c.get_int("schedule.val_pairs");
@@ -267,14 +298,11 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
   const int64_t log_every = config.get_int("schedule.log_every");
   const int64_t val_every = config.get_int("schedule.val_every");
   const int64_t ckpt_every = config.get_int("schedule.checkpoint_every");
-  const auto workers = static_cast<int>(config.get_int("data.workers"));
-  const auto capacity = static_cast<int>(config.get_int("data.queue"));
   const auto clip = static_cast<float>(config.get_double("optim.clip_norm"));
   const losses::LossConfig lc = loss_config(config);
 
   const std::vector<core::TrainingPair> val_pairs = validation_pairs(config);
-  data::PairQueue queue(pair_config(config, "train"), seed, state.step * accumulate,
-                        (total_steps - state.step) * accumulate, workers, capacity);
+  PairSource pairs(config, state.step * accumulate, (total_steps - state.step) * accumulate);
 
   std::ofstream metrics(run_dir + "/metrics.jsonl", std::ios::app);
   core::check(metrics.good(), "{}/metrics.jsonl: cannot open for appending", run_dir);
@@ -292,10 +320,9 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
     net.parameters().zero_grad();
     for (int64_t i = 0; i < accumulate; ++i) {
       const auto wait_start = Clock::now();
-      const auto pair = queue.next();
+      const core::TrainingPair pair = pairs.next();
       data_wait += seconds_since(wait_start);
-      core::check(pair.has_value(), "train: the pair queue ended early at step {}", state.step);
-      Terms terms = pair_terms(net, *pair, lc);
+      Terms terms = pair_terms(net, pair, lc);
       const std::string bad = non_finite_term(terms);
       if (!bad.empty()) {
         save_diagnostic(run_dir, state, net.parameters(), config);

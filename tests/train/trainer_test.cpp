@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "data/pair_queue.h"
 #include "train/train_config.h"
 
 namespace sixpack::train {
@@ -81,6 +82,20 @@ TEST_F(TrainerTest, ResumeAfterInterruptionMatchesUninterruptedRun) {
   const auto b = metrics(root_ + "/split");
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "line " << i;
+}
+
+TEST_F(TrainerTest, DatasetFolderTrainsLikeLivePairs) {
+  TrainOptions quiet;
+  quiet.quiet = true;
+  const std::vector<std::string> short_run = {"schedule.steps=4", "schedule.checkpoint_every=4"};
+  train(smoke(root_, "live", short_run), quiet);
+  const core::Config config = smoke(root_, "unused", short_run);
+  data::make_dataset(pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), 8,
+                     1, root_ + "/pairs");
+  auto from_disk = short_run;
+  from_disk.push_back("data.dataset=" + root_ + "/pairs");
+  train(smoke(root_, "disk", from_disk), quiet);
+  EXPECT_EQ(metrics(root_ + "/live"), metrics(root_ + "/disk"));
 }
 
 TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
