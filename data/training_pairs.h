@@ -37,10 +37,10 @@ struct PairConfig {
   SceneSettings scene;
   render::DepthNoiseOptions depth_noise;
   ColourJitter colour;
-  double max_rotation = std::numbers::pi / 10;  // relative motion: Euler U(+-max) per axis
-  double max_translation = 0.05;                // and U(+-max) metres per axis
-  double camera_motion_probability = 0.5;       // else the object moves
-  double prior_jitter = 0.02;                   // prior = GT + U(+-jitter) per axis, metres
+  double max_rotation = std::numbers::pi / 10;    // relative motion: Euler U(+-max) per axis
+  double max_translation = 0.05;                  // and U(+-max) metres per axis
+  double camera_motion_probability = 0.5;         // else the object moves
+  double prior_jitter = 0.02;                     // prior = GT + U(+-jitter) per axis, metres
   double prior_rotation = std::numbers::pi / 10;  // prior turned by Euler U(+-max) per axis
   int surface_samples = 1000;
   int max_attempts = 50;  // re-draws (object hidden, out of view) before giving up

@@ -1,11 +1,10 @@
 #include "eval/icp_baseline.h"
 
+#include <omp.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
-
-#include <omp.h>
 
 #include <algorithm>
 

@@ -41,8 +41,8 @@ void BM_SixPackTrack(benchmark::State& state) {
   KeypointTracker tracker(net, data::FrameSettings{}, core::Intrinsics{}, TrackerOptions{}, 1);
   tracker.init(s.frame.rgb, s.frame.depth, s.pose, s.extents);
   for (auto _ : state) benchmark::DoNotOptimize(tracker.track(s.frame.rgb, s.frame.depth));
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                      benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SixPackTrack)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -10,7 +10,9 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/safetensors.h"
 #include "data/pair_queue.h"
+#include "train/checkpoint.h"
 #include "train/train_config.h"
 
 namespace sixpack::train {
@@ -110,6 +112,28 @@ TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
   } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("was trained with config"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(TrainerTest, NonFiniteLossStopsWithDiagnosticCheckpoint) {
+  TrainOptions options;
+  options.quiet = true;
+  options.stop_after = 4;
+  train(smoke(root_, "diverge"), options);
+  // A weight gone NaN (as after a divergence) in the checkpoint the run resumes from.
+  const std::string checkpoint = latest_checkpoint(root_ + "/diverge");
+  core::SafetensorsFile file = core::load_safetensors(checkpoint);
+  file.f32.at("model.keypoint.fc2.bias")[0] = std::numeric_limits<float>::quiet_NaN();
+  core::save_safetensors(checkpoint, file);
+  options.resume_dir = root_ + "/diverge";
+  try {
+    train(load_run_config(root_ + "/diverge"), options);
+    FAIL() << "expected the run to stop";
+  } catch (const core::Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("is not finite at step 4"), std::string::npos) << message;
+    EXPECT_NE(message.find("loss term '"), std::string::npos) << message;
+  }
+  EXPECT_TRUE(fs::exists(root_ + "/diverge/checkpoints/diagnostic_step_4.safetensors"));
 }
 
 TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
