@@ -7,6 +7,7 @@
 
 #include "autograd/ops.h"
 #include "core/errors.h"
+#include "tests/testing/error_of.h"
 
 namespace sixpack::autograd {
 namespace {
@@ -18,16 +19,7 @@ Tensor<double> t(Shape shape, std::vector<double> values) {
   return Tensor<double>(std::move(shape), std::move(values));
 }
 
-// The message of the core::Error that f throws ("" if none).
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using sixpack::testing::error_of;
 
 TEST(Graph, TapeIsClearedAfterBackward) {
   clear_tape<double>();

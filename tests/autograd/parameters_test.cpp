@@ -4,23 +4,14 @@
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
+#include "tests/testing/error_of.h"
 
 namespace sixpack::autograd {
 namespace {
 
 using ::testing::HasSubstr;
 
-// Runs f, expects a core::Error and returns its message.
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no core::Error thrown";
-  return "";
-}
+using sixpack::testing::error_of;
 
 ParameterStore<float> two_parameters() {
   ParameterStore<float> store;

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "core/errors.h"
+#include "tests/testing/error_of.h"
 
 namespace sixpack::core {
 namespace {
@@ -27,15 +28,7 @@ Config parse(const std::string& yaml, const std::vector<std::string>& overrides 
   return Config::parse(test_schema(), yaml, "a.yaml", overrides);
 }
 
-// The message of the core::Error thrown by f.
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using sixpack::testing::error_of;
 
 std::string parse_error(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
   return error_of([&] { parse(yaml, overrides); });

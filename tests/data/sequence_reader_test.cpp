@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "core/io.h"
 #include "data/sequences.h"
+#include "tests/testing/error_of.h"
 
 namespace sixpack::data {
 namespace {
@@ -19,15 +20,7 @@ namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "<no error>";
-}
+using sixpack::testing::error_of;
 
 // A hand-made 3-frame sequence of two instances at 32x24, written with the layout writer.
 class SequenceReaderTest : public ::testing::Test {

@@ -11,6 +11,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "tests/testing/error_of.h"
 
 namespace sixpack::render {
 namespace {
@@ -47,14 +48,7 @@ RenderedFrame random_frame(int width, int height, uint64_t seed) {
   return frame;
 }
 
-std::string error_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using sixpack::testing::error_of;
 
 TEST_F(FrameIo, RoundTripKeepsColourAndMaskAndDepthToHalfAMillimetre) {
   const RenderedFrame frame = random_frame(37, 23, 1);
@@ -98,18 +92,17 @@ TEST_F(FrameIo, WrongTypePngsAreRejectedNamingTheFile) {
   const std::string sixteen_bit = path("sixteen_bit.png");
   ASSERT_TRUE(cv::imwrite(eight_bit, cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3))));
   ASSERT_TRUE(cv::imwrite(sixteen_bit, cv::Mat(4, 4, CV_16UC1, cv::Scalar(500))));
-  const std::string depth_error = error_message([&] { load_depth_png(eight_bit); });
+  const std::string depth_error = error_of([&] { load_depth_png(eight_bit); });
   EXPECT_NE(depth_error.find(eight_bit), std::string::npos) << depth_error;
   EXPECT_NE(depth_error.find("8-bit 3-channel"), std::string::npos) << depth_error;
-  const std::string mask_error = error_message([&] { load_mask_png(sixteen_bit); });
+  const std::string mask_error = error_of([&] { load_mask_png(sixteen_bit); });
   EXPECT_NE(mask_error.find(sixteen_bit), std::string::npos) << mask_error;
   EXPECT_NE(mask_error.find("16-bit 1-channel"), std::string::npos) << mask_error;
-  EXPECT_NE(error_message([&] { load_color_png(sixteen_bit); }).find(sixteen_bit),
-            std::string::npos);
-  EXPECT_NE(error_message([&] { load_depth_png(path("missing.png")); }).find("missing.png"),
+  EXPECT_NE(error_of([&] { load_color_png(sixteen_bit); }).find(sixteen_bit), std::string::npos);
+  EXPECT_NE(error_of([&] { load_depth_png(path("missing.png")); }).find("missing.png"),
             std::string::npos);
   core::write_text_atomic(path("garbage.png"), "not a png");
-  EXPECT_NE(error_message([&] { load_mask_png(path("garbage.png")); }).find("garbage.png"),
+  EXPECT_NE(error_of([&] { load_mask_png(path("garbage.png")); }).find("garbage.png"),
             std::string::npos);
 }
 
