@@ -224,6 +224,11 @@ std::vector<RunSpec> run_specs(const core::Config& c,
   if (c.get_bool("methods.ours_no_temporal")) {
     specs.push_back({"ours w/o temporal", Group::kMain, &ours, no_temporal, seed});
   }
+  if (c.get_bool("methods.ours_centre_anchor")) {
+    TrackerOptions centre = base;
+    centre.centre_anchor = true;
+    specs.push_back({"ours, centre anchor", Group::kMain, &ours, centre, seed});
+  }
   if (c.get_bool("methods.ours")) {
     specs.push_back({"ours", Group::kMain, &ours, base, seed, 0.0, true});
     for (int64_t k = 1; k <= c.get_int("robustness.seeds"); ++k) {

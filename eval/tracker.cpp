@@ -43,7 +43,7 @@ std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat&
   const auto output = net_.forward(*frame);
   const auto& confidence = output.confidence.value();
   int anchor = 0;
-  if (centre_anchor) {
+  if (centre_anchor || options_.centre_anchor) {
     anchor = static_cast<int>(confidence.numel() / 2);  // the middle of the G^3 grid
   } else {
     confidence.array().maxCoeff(&anchor);

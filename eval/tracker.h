@@ -23,6 +23,9 @@ struct TrackerOptions {
   bool candidate_search = false;  // the released code's 27 translation candidates per frame
   bool fixed_reference = false;   // keep frame 0's keypoints as the reference (else consecutive)
   int init_rounds = 10;           // T of the initial refinement
+  // Keypoints of the most confident anchor (the paper), or always of the cube's centre anchor
+  // (the one training supervises most, since training priors are near the GT centre).
+  bool centre_anchor = false;
   // An inter-frame motion beyond these is taken as a keypoint failure, not as motion: the pose
   // keeps the prediction and the keypoints are re-referenced (0 disables the gate).
   double max_step_translation = 0.1;  // metres
