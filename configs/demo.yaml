@@ -1,4 +1,4 @@
-# A usable mug model in about ten minutes on a 2-core laptop-class CPU (README command one).
+# A mug model in about seven minutes on a 2-core laptop-class CPU (README command one).
 # Smaller than the paper: fewer instances and steps, 320x240 renders, lr raised for the short run.
 seed: 1
 run:
@@ -17,7 +17,7 @@ optim:
   lr: 3.0e-4
   accumulate: 4
 schedule:
-  steps: 2000
+  steps: 1500
   log_every: 10
   val_every: 100
   val_pairs: 16

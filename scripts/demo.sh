@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh
+bash scripts/build.sh sixpack  # the tool only; scripts/test.sh builds the tests
 sixpack=build/cli/sixpack
 run=${SIXPACK_DEMO_RUN:-demo}
 if [ -e "runs/$run/latest" ]; then
