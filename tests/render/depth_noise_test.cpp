@@ -171,7 +171,9 @@ TEST(DepthNoise, GrazingDropoutFollowsTheViewAngle) {
         dropped += noisy.at<float>(v, u) == 0;
       }
     }
-    if (tilt_deg > 80) EXPECT_GT(dropped, 50 * k.height);  // columns from ~u = 300 to the horizon
+    if (tilt_deg > 80) {
+      EXPECT_GT(dropped, 50 * k.height);  // columns from ~u = 300 to the horizon
+    }
   }
 }
 
