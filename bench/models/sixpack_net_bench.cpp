@@ -4,6 +4,7 @@
 
 #include "autograd/ops.h"
 #include "autograd/optimizers.h"
+#include "core/allocator.h"
 #include "losses/pair_loss.h"
 #include "models/point_fusion.h"
 #include "models/rgb_encoder.h"
@@ -93,4 +94,11 @@ BENCHMARK(BM_PointFusion)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 }  // namespace
 }  // namespace sixpack::models
 
-BENCHMARK_MAIN();
+// The CLI tunes the allocator at start-up; so does this benchmark, to time what users get.
+int main(int argc, char** argv) {
+  sixpack::core::tune_allocator();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
