@@ -1,10 +1,8 @@
 // sixpack: the command-line entry point. Subcommands parse arguments, load and validate configs
 // (a config error exits 2 before any work), and call the libraries.
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +10,7 @@
 #include "core/camera.h"
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/progress.h"
 #include "data/mesh_io.h"
 #include "data/pair_queue.h"
 #include "data/sequence_reader.h"
@@ -46,33 +45,11 @@ core::Config load_config(const core::ConfigSchema& schema, const std::string& pa
   }
 }
 
-// A tqdm-like bar on a terminal, a line every 5 % otherwise.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0) {}
-  void operator()(int64_t done, int64_t total) {
-    if (total <= 0) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta =
-        done > 0 ? elapsed / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-    const int percent = static_cast<int>(100 * done / total);
-    if (tty_) {
-      const int filled = percent * 30 / 100;
-      fmt::print(stderr, "\r{} [{:<30}] {}/{} {:3d}%  ETA {:.0f}s ", label_,
-                 std::string(filled, '#'), done, total, percent, eta);
-      if (done == total) fmt::print(stderr, "\n");
-    } else if (percent / 5 != last_ / 5 || done == total) {
-      fmt::print(stderr, "{}: {}/{} ({}%), ETA {:.0f}s\n", label_, done, total, percent, eta);
-    }
-    last_ = percent;
-  }
-
- private:
-  std::string label_;
-  bool tty_;
-  int last_ = -1;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+// Progress as the callbacks of data/ and eval/ report it.
+struct ProgressBar {
+  core::Progress progress;
+  explicit ProgressBar(const std::string& label) : progress(label) {}
+  void operator()(int64_t done, int64_t total) { progress.update(done, total); }
 };
 
 int run_train(const std::string& path, const std::vector<std::string>& overrides,

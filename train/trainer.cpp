@@ -1,7 +1,6 @@
 #include "train/trainer.h"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -17,6 +16,7 @@
 #include "autograd/optimizers.h"
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/progress.h"
 #include "core/svg_plot.h"
 #include "data/pair_queue.h"
 #include "losses/pair_loss.h"
@@ -163,32 +163,6 @@ void write_loss_plot(const std::string& run_dir) {
   core::write_text_atomic(run_dir + "/loss.svg", core::line_plot_svg({train, val}, options));
 }
 
-class Progress {
- public:
-  Progress(bool quiet, int64_t total, int64_t start)
-      : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0), total_(total), start_step_(start) {}
-
-  void update(int64_t step, double loss, double pairs_per_second, bool logged) {
-    if (quiet_ || (!tty_ && !logged)) return;
-    const double elapsed = seconds_since(start_);
-    const double done = static_cast<double>(step - start_step_);
-    const double eta = done > 0 ? elapsed / done * static_cast<double>(total_ - step) : 0.0;
-    const std::string text = fmt::format("step {}/{}  {:.1f} pairs/s  loss {:.4f}  ETA {:.0f}s",
-                                         step, total_, pairs_per_second, loss, eta);
-    if (tty_) {
-      fmt::print(stderr, "\r{:<79}", text);
-      if (step == total_) fmt::print(stderr, "\n");
-    } else {
-      fmt::print(stderr, "{}\n", text);
-    }
-  }
-
- private:
-  bool quiet_, tty_;
-  int64_t total_, start_step_;
-  Clock::time_point start_ = Clock::now();
-};
-
 // Resume replays the log windows exactly only if a checkpoint never splits one.
 void validate_schedule(const core::Config& c) {
   const int64_t log_every = c.get_int("schedule.log_every");
@@ -306,7 +280,7 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
 
   std::ofstream metrics(run_dir + "/metrics.jsonl", std::ios::app);
   core::check(metrics.good(), "{}/metrics.jsonl: cannot open for appending", run_dir);
-  Progress progress(options.quiet, total_steps, state.step);
+  core::Progress progress("step", options.quiet, state.step);
   TrainResult result;
   result.run_dir = run_dir;
   Window window;
@@ -365,7 +339,9 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
       window = Window();
       window_start = Clock::now();
     }
-    progress.update(state.step, result.last_loss, pairs_per_second, log_now);
+    progress.update(state.step, total_steps,
+                    fmt::format("{:.1f} pairs/s  loss {:.4f}", pairs_per_second, result.last_loss),
+                    log_now);
 
     if (state.step % val_every == 0 || state.step == total_steps) {
       const ValidationScore score = validate(net, val_pairs, lc);
