@@ -22,6 +22,15 @@ struct PreparedFrame {
 
   // Camera-frame metres of a normalised point: prior.R * (scale * p) + prior.t.
   Eigen::Vector3d to_camera(const Eigen::Vector3d& p) const { return prior.apply(scale * p); }
+  // All points in camera metres (e.g. the cloud the ICP baseline registers).
+  std::vector<Eigen::Vector3d> camera_points() const {
+    const auto m = points.matrix();
+    std::vector<Eigen::Vector3d> out;
+    out.reserve(static_cast<size_t>(m.rows()));
+    for (int64_t i = 0; i < m.rows(); ++i)
+      out.push_back(to_camera(m.row(i).transpose().cast<double>()));
+    return out;
+  }
   Eigen::Vector3d to_normalised(const Eigen::Vector3d& x) const {
     return prior.R.transpose() * (x - prior.t) / scale;
   }

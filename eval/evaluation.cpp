@@ -83,13 +83,7 @@ class IcpMethod : public MethodTracker {
   std::vector<Eigen::Vector3d> cloud(const data::SequenceFrame& f, const core::Pose& prior) {
     const auto frame =
         data::prepare_frame(f.rgb, f.depth, intrinsics_, prior, extents_, crop_, rng_);
-    std::vector<Eigen::Vector3d> points;
-    if (!frame) return points;
-    const auto m = frame->points.matrix();
-    for (int64_t i = 0; i < m.rows(); ++i) {
-      points.push_back(frame->to_camera(m.row(i).transpose().cast<double>()));
-    }
-    return points;
+    return frame ? frame->camera_points() : std::vector<Eigen::Vector3d>();
   }
 
   IcpTracker icp_;

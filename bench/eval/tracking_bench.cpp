@@ -65,11 +65,7 @@ void BM_IcpTrack(benchmark::State& state) {
   crop.crop_size = 4;
   const auto frame = data::prepare_frame(s.frame.rgb, s.frame.depth, core::Intrinsics{}, s.pose,
                                          s.extents, crop, rng);
-  std::vector<Eigen::Vector3d> cloud;
-  const auto m = frame->points.matrix();
-  for (int64_t i = 0; i < m.rows(); ++i) {
-    cloud.push_back(frame->to_camera(m.row(i).transpose().cast<double>()));
-  }
+  const std::vector<Eigen::Vector3d> cloud = frame->camera_points();
   IcpTracker icp;
   icp.init(cloud, s.pose);
   for (auto _ : state) benchmark::DoNotOptimize(icp.track(cloud));
