@@ -142,6 +142,12 @@ cv::Mat denormalise_crop(const core::Tensor<float>& rgb) {
   return crop;
 }
 
+cv::Rect search_crop(const core::Intrinsics& intrinsics, const core::Pose& prior,
+                     const Eigen::Vector3d& extents, const FrameSettings& settings) {
+  const std::optional<Crop> crop = cube_crop(intrinsics, prior, search_scale(extents, settings));
+  return crop ? cv::Rect(crop->u0, crop->v0, crop->width(), crop->height()) : cv::Rect();
+}
+
 std::optional<core::PreparedFrame> prepare_frame(const cv::Mat& rgb, const cv::Mat& depth,
                                                  const core::Intrinsics& intrinsics,
                                                  const core::Pose& prior,

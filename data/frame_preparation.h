@@ -38,6 +38,11 @@ core::Tensor<float> normalise_crop(const cv::Mat& crop);
 // The inverse for crops made by normalise_crop: exact, since they came from 8-bit values.
 cv::Mat denormalise_crop(const core::Tensor<float>& rgb);
 
+// The image rectangle prepare_frame reads for this prior: the projected search cube clamped to
+// the image; empty when the cube is out of view.
+cv::Rect search_crop(const core::Intrinsics& intrinsics, const core::Pose& prior,
+                     const Eigen::Vector3d& extents, const FrameSettings& settings);
+
 // rgb: CV_8UC3 RGB, depth: CV_32FC1 metres (0 = missing), both of the intrinsics' size.
 // prior: camera from object guess; the search cube is centred on it and aligned with it.
 // Returns std::nullopt when fewer than settings.min_points depth points fall inside the cube

@@ -137,16 +137,19 @@ std::optional<core::TrainingPair> PairGenerator::attempt(std::mt19937_64& rng) {
       result.reset();  // hidden or out of view
       break;
     }
-    const cv::Mat depth =
-        render::add_depth_noise(frame.depth, config_.intrinsics, config_.depth_noise, rng());
-    jitter_colours(frame.rgb, config_.colour, rng);
     // The tracker's cube sits at the previous estimate, so the object is seen turned and shifted
     // inside it: perturb the prior's orientation too, or the network never learns to show it.
     core::Pose prior = pair.gt_pose[k];
     prior.R = prior.R * core::Pose::from_euler(uniform_vector(config_.prior_rotation, rng), {}).R;
     prior.t += uniform_vector(config_.prior_jitter, rng);
-    auto prepared = prepare_frame(frame.rgb, depth, config_.intrinsics, prior, pair.extents,
-                                  config_.frame, rng);
+    // Noise only where prepare_frame reads: the sensor model is most of a pair's cost otherwise.
+    const cv::Rect crop = search_crop(config_.intrinsics, prior, pair.extents, config_.frame);
+    const cv::Mat depth =
+        render::add_depth_noise(frame.depth, config_.intrinsics, config_.depth_noise, rng(), crop);
+    jitter_colours(frame.rgb, config_.colour, rng);
+    auto prepared = crop.empty() ? std::nullopt
+                                 : prepare_frame(frame.rgb, depth, config_.intrinsics, prior,
+                                                 pair.extents, config_.frame, rng);
     if (prepared) {
       result->frames[k] = std::move(*prepared);
     } else {

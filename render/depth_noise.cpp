@@ -53,7 +53,7 @@ double axial_sigma(const DepthNoiseOptions& o, double z) {
 }
 
 cv::Mat add_depth_noise(const cv::Mat& depth, const core::Intrinsics& k, const DepthNoiseOptions& o,
-                        uint64_t seed) {
+                        uint64_t seed, const cv::Rect& region) {
   core::check(depth.type() == CV_32FC1, "depth noise: expected a CV_32FC1 depth map");
   core::check(depth.cols == k.width && depth.rows == k.height,
               "depth noise: depth is {}x{} but the intrinsics are {}x{}", depth.cols, depth.rows,
@@ -64,9 +64,11 @@ cv::Mat add_depth_noise(const cv::Mat& depth, const core::Intrinsics& k, const D
   std::normal_distribution<double> normal(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const double disparity_scale = o.subpixel_steps * k.fx * o.baseline;  // Z * disparity steps
+  const cv::Rect image(0, 0, depth.cols, depth.rows);
+  const cv::Rect area = region.empty() ? image : region & image;
   cv::Mat noisy(depth.size(), CV_32FC1, cv::Scalar(0));
-  for (int v = 0; v < depth.rows; ++v) {
-    for (int u = 0; u < depth.cols; ++u) {
+  for (int v = area.y; v < area.y + area.height; ++v) {
+    for (int u = area.x; u < area.x + area.width; ++u) {
       if (depth.at<float>(v, u) <= 0) continue;  // holes stay holes
       // The draws per pixel are fixed in number and order, so one seed gives one result.
       const int sv = std::clamp(v + static_cast<int>(std::lround(o.lateral_sigma_px * normal(rng))),

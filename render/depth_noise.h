@@ -32,8 +32,11 @@ struct DepthNoiseOptions {
 
 double axial_sigma(const DepthNoiseOptions& options, double z);
 
-// depth: CV_32FC1 metres, 0 = no depth. Returns a new map of the same size and type.
+// depth: CV_32FC1 metres, 0 = no depth. Returns a new map of the same size and type. Only pixels
+// inside `region` get a reading, the rest become 0: a caller that uses one crop of the frame
+// pays for the crop only. An empty region means the whole image.
 cv::Mat add_depth_noise(const cv::Mat& depth, const core::Intrinsics& intrinsics,
-                        const DepthNoiseOptions& options, uint64_t seed);
+                        const DepthNoiseOptions& options, uint64_t seed,
+                        const cv::Rect& region = {});
 
 }  // namespace sixpack::render

@@ -117,6 +117,25 @@ TEST_F(SphereFixture, TooFewPointsIsReportedNotThrown) {
   EXPECT_TRUE(prepare_frame(rgb, tiny, k, prior, extents, settings, rng).has_value());
 }
 
+TEST_F(SphereFixture, SearchCropHoldsEveryPixelTheFrameReads) {
+  const cv::Rect crop = search_crop(k, prior, extents, settings);
+  ASSERT_FALSE(crop.empty());
+  EXPECT_TRUE(crop.contains({180, 210}));
+  // Depth wiped outside the crop gives the same frame: nothing outside it is read.
+  const cv::Mat depth = sphere_depth(k, centre, radius);
+  cv::Mat cropped(depth.size(), CV_32FC1, cv::Scalar(0));
+  depth(crop).copyTo(cropped(crop));
+  std::mt19937_64 other_rng{7};
+  const auto full = prepare_frame(coordinate_image(k), depth, k, prior, extents, settings, rng);
+  const auto part =
+      prepare_frame(coordinate_image(k), cropped, k, prior, extents, settings, other_rng);
+  ASSERT_TRUE(full && part);
+  EXPECT_EQ(full->observed_points, part->observed_points);
+  EXPECT_TRUE(full->points.matrix() == part->points.matrix());
+  const core::Pose behind = core::Pose::from_euler({0, 0, 0}, {0, 0, -1});
+  EXPECT_TRUE(search_crop(k, behind, extents, settings).empty());
+}
+
 TEST_F(SphereFixture, PointNoiseHasTheRequestedSpread) {
   settings.point_noise = 0.003;
   const auto frame = prepare_frame(coordinate_image(k), sphere_depth(k, centre, radius), k, prior,

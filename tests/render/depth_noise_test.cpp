@@ -99,6 +99,23 @@ TEST(DepthNoise, FullModelNoiseOnAPlaneAtOneMetreIsWithinTwentyPercentOfSigmaZ) 
   EXPECT_NEAR(s.std, axial_sigma(o, 1.0), 0.2 * axial_sigma(o, 1.0));
 }
 
+TEST(DepthNoise, ARegionGetsReadingsAndTheRestOfTheImageNone) {
+  const core::Intrinsics k;
+  const cv::Mat clean(k.height, k.width, CV_32FC1, cv::Scalar(1.0));
+  const cv::Rect region(100, 50, 80, 60);
+  const cv::Mat noisy = add_depth_noise(clean, k, only_axial(), 9, region);
+  cv::Mat outside = noisy.clone();
+  outside(region).setTo(0);
+  EXPECT_EQ(cv::countNonZero(outside), 0);
+  const Stats s = error_stats(noisy(region).clone(), clean(region).clone());
+  EXPECT_EQ(s.valid, region.area());
+  EXPECT_NEAR(s.std, axial_sigma(only_axial(), 1.0), 0.1 * axial_sigma(only_axial(), 1.0));
+  // A region reaching past the image is clipped to it.
+  const cv::Mat corner =
+      add_depth_noise(clean, k, only_axial(), 9, cv::Rect(k.width - 10, -5, 40, 20));
+  EXPECT_EQ(cv::countNonZero(corner), 10 * 15);
+}
+
 TEST(DepthNoise, QuantisationSnapsToDisparitySteps) {
   const core::Intrinsics k;
   const cv::Mat clean = plane_depth(k, Eigen::Vector3d(0.4, 0.0, -1).normalized(), -0.8);
