@@ -94,17 +94,17 @@ LossTerms<T> pair_losses(const std::array<FramePrediction<T>, 2>& predictions,
     out.rotation = rotation_loss(dr, dr_gt);
   }
   const LossWeights& w = config.weights;
+  const double unit = config.cube_units ? 1 / pair.frames[0].scale : 1.0;  // per metre
   const auto weighted = [](const Var<T>& term, double weight) {
     return ag::scale(term, static_cast<T>(weight));
   };
-  out.total = weighted(out.anchor, w.anchor);
+  out.total = ag::add(weighted(out.anchor, w.anchor), weighted(out.rotation, w.rotation));
   for (const auto& [term, weight] : {std::pair{out.mvc, w.mvc},
                                      {out.centroid, w.centroid},
-                                     {out.rotation, w.rotation},
                                      {out.silhouette, w.silhouette},
                                      {out.separation, w.separation},
                                      {out.translation, w.translation}}) {
-    out.total = ag::add(out.total, weighted(term, weight));
+    out.total = ag::add(out.total, weighted(term, weight * unit));
   }
   const auto value = [](const Var<T>& v) { return static_cast<double>(v.value()[0]); };
   out.validation =

@@ -19,6 +19,11 @@ struct LossWeights {
 
 struct LossConfig {
   LossWeights weights;
+  // The metric terms (mvc, translation, silhouette, separation, centroid) enter the total in
+  // units of the search cube's half side instead of metres, as the anchor loss does: then their
+  // pull against the anchor loss does not shrink with the object's size (a 10 cm mug's
+  // centimetre errors would otherwise weigh 12x less than in its own cube).
+  bool cube_units = true;
   double theta_scale = 0.01;  // rho's angle scale for symmetric categories (released code)
 };
 
@@ -29,11 +34,12 @@ struct FramePrediction {
   Var<T> keypoints;   // [N, K, 3], normalised
 };
 
-// Every term is [1]; anchor, separation, silhouette and centroid average both frames.
+// Every term is [1], metric ones in metres; anchor, separation, silhouette and centroid average
+// both frames.
 template <typename T>
 struct LossTerms {
   Var<T> anchor, mvc, translation, rotation, separation, silhouette, centroid;
-  Var<T> total;           // the weighted sum
+  Var<T> total;           // the weighted sum (metric terms in cube units if so configured)
   double validation = 0;  // the released code's score: 4 anchor + 3 mvc + centroid + 0.2 rotation
 };
 

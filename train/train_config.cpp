@@ -51,6 +51,8 @@ core::ConfigSchema make_schema() {
   s.add_double("loss.sil", 3, 0, 1000, "weight of the silhouette loss");
   s.add_double("loss.sep", 1, 0, 1000, "weight of the separation loss");
   s.add_double("loss.tra", 1, 0, 1000, "weight of the translation loss");
+  s.add_string("loss.units", "cube", {"cube", "metres"},
+               "metric terms in the total: in search-cube half sides, or in metres");
   s.add_double("loss.theta_scale", 0.01, 0, 100, "scale of rho's angle (symmetric classes)");
   s.add_string("optim.name", "adam", {"adam", "sgd"}, "optimiser");
   s.add_double("optim.lr", 1e-4, 0, 10, "learning rate");

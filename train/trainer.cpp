@@ -79,6 +79,7 @@ losses::LossConfig loss_config(const core::Config& c) {
   l.weights.silhouette = c.get_double("loss.sil");
   l.weights.separation = c.get_double("loss.sep");
   l.weights.translation = c.get_double("loss.tra");
+  l.cube_units = c.get_string("loss.units") == "cube";
   l.theta_scale = c.get_double("loss.theta_scale");
   return l;
 }

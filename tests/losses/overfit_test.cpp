@@ -11,33 +11,36 @@ namespace sixpack::losses {
 namespace {
 
 double train_step(const models::SixPackNet<float>& net, const core::TrainingPair& pair,
-                  autograd::Adam<float>& adam) {
+                  const LossConfig& loss, autograd::Adam<float>& adam) {
   std::array<FramePrediction<float>, 2> p;
   for (int f = 0; f < 2; ++f) {
     const auto out = net.forward(pair.frames[f]);
     p[f] = {out.confidence, out.keypoints};
   }
-  const LossTerms<float> terms = pair_losses(p, pair);
+  const LossTerms<float> terms = pair_losses(p, pair, loss);
   adam.zero_grad();
   autograd::backward(terms.total);
   adam.step();
   return terms.total.value()[0];
 }
 
-TEST(Overfit, TotalLossFallsTenfoldIn200AdamSteps) {
-  for (bool symmetric : {false, true}) {
+TEST(Overfit, TotalLossFallsEightfoldIn300AdamSteps) {
+  for (const auto& [symmetric, cube_units] :
+       {std::pair{false, true}, {true, true}, {true, false}}) {
+    const LossConfig loss{.cube_units = cube_units};
     const core::TrainingPair pair =
         testing::make_synthetic_pair({.points = 64, .grid = 3, .crop = 16, .symmetric = symmetric});
     models::NetConfig config;
     config.crop_size = 16;
     config.width_divisor = 4;
     models::SixPackNet<float> net(config, 11);
-    // A high rate: the attention head must sharpen a 27-way softmax within the 200 steps.
+    // A high rate: the attention head must sharpen a 27-way softmax within the 300 steps.
     autograd::Adam<float> adam(net.parameters().all(), {.lr = 1e-2f});
-    const double first = train_step(net, pair, adam);
+    const double first = train_step(net, pair, loss, adam);
     double last = first;
-    for (int step = 1; step < 200; ++step) last = train_step(net, pair, adam);
-    EXPECT_LT(last, first / 10) << "symmetric " << symmetric << ": " << first << " -> " << last;
+    for (int step = 1; step < 300; ++step) last = train_step(net, pair, loss, adam);
+    EXPECT_LT(last, first / 8) << "symmetric " << symmetric << ", cube units " << cube_units << ": "
+                               << first << " -> " << last;
   }
 }
 

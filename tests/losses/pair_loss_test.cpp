@@ -72,13 +72,19 @@ TEST(PairLosses, ConsistentKeypointsOnTheSurface) {
                 1e-9);
     EXPECT_NEAR(value(terms.centroid), k.colwise().mean().norm(), 1e-9);
     EXPECT_NEAR(value(terms.separation), separation(k, pair.extents.norm() / 8), 1e-9);
+    // The total: metric terms per cube half side (default) or per metre.
     const LossWeights w;
-    const double total = w.anchor * value(terms.anchor) + w.mvc * value(terms.mvc) +
-                         w.centroid * value(terms.centroid) + w.rotation * value(terms.rotation) +
-                         w.silhouette * value(terms.silhouette) +
-                         w.separation * value(terms.separation) +
-                         w.translation * value(terms.translation);
-    EXPECT_NEAR(value(terms.total), total, 1e-12);
+    const auto total = [&](const LossTerms<double>& t, double unit) {
+      return w.anchor * value(t.anchor) + w.rotation * value(t.rotation) +
+             unit * (w.mvc * value(t.mvc) + w.centroid * value(t.centroid) +
+                     w.silhouette * value(t.silhouette) + w.separation * value(t.separation) +
+                     w.translation * value(t.translation));
+    };
+    EXPECT_NEAR(value(terms.total), total(terms, 1 / pair.frames[0].scale), 1e-12);
+    const LossTerms<double> metres =
+        pair_losses(predict(pair, {k, k}), pair, LossConfig{.cube_units = false});
+    EXPECT_NEAR(value(metres.total), total(metres, 1.0), 1e-12);
+    EXPECT_GT(value(terms.total), value(metres.total));  // the cube is smaller than a metre
     EXPECT_NEAR(terms.validation,
                 4 * value(terms.anchor) + 3 * value(terms.mvc) + value(terms.centroid) +
                     0.2 * value(terms.rotation),
