@@ -1,6 +1,9 @@
-# Full per-category training of 6-PACK for 'can': the released code's pairs, sizes and
-# accumulation; 320x240 renders and 2.5k steps at lr 2e-4 so it fits ~25 min on 2 cores.
-# sixpack train configs/can.yaml
+# Full per-category training of 6-PACK for 'can': the released code's pairs, sizes and loss
+# weights (metric terms in search-cube units); 320x240 renders, Adam at 1e-3 with a cosine decay
+# over 8k steps of 2 pairs, so it fits about 15 minutes on one core of a 2-core machine.
+# sixpack train configs/can.yaml     (renders pairs live with one worker thread), or from a folder:
+# sixpack data make configs/can.yaml --out datasets/pairs_can --pairs 8000 data.workers=2
+# sixpack train configs/can.yaml data.dataset=datasets/pairs_can
 seed: 1
 run:
   name: can
@@ -15,11 +18,15 @@ data:
     width: 320
     height: 240
 optim:
-  lr: 2.0e-4
-  accumulate: 8
+  lr: 1.0e-3
+  accumulate: 2
+  schedule: cosine
+  lr_min: 5.0e-5
+loss:
+  rot: 2
 schedule:
-  steps: 2500
-  log_every: 20
-  val_every: 250
+  steps: 8000
+  log_every: 50
+  val_every: 1000
   val_pairs: 32
-  checkpoint_every: 100
+  checkpoint_every: 500

@@ -1,5 +1,5 @@
 # A mug model in about seven minutes on a 2-core laptop-class CPU (README command one).
-# Smaller than the paper: fewer instances and steps, 320x240 renders, lr raised for the short run.
+# Smaller than the per-category configs: fewer instances and steps, same recipe otherwise.
 seed: 1
 run:
   name: demo
@@ -14,11 +14,15 @@ data:
     width: 320
     height: 240
 optim:
-  lr: 3.0e-4
-  accumulate: 4
+  lr: 1.0e-3
+  accumulate: 2
+  schedule: cosine
+  lr_min: 5.0e-5
+loss:
+  rot: 2
 schedule:
-  steps: 1500
-  log_every: 10
-  val_every: 100
+  steps: 3000
+  log_every: 25
+  val_every: 250
   val_pairs: 16
-  checkpoint_every: 100
+  checkpoint_every: 250

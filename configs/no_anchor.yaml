@@ -15,9 +15,14 @@ data:
 frame:
   anchor_grid: 1
 optim:
-  lr: 2.0e-4
+  lr: 1.0e-3
+  accumulate: 2
+  schedule: cosine
+  lr_min: 5.0e-5
+loss:
+  rot: 2
 schedule:
-  steps: 2500
-  log_every: 20
-  val_every: 250
-  checkpoint_every: 100
+  steps: 8000
+  log_every: 50
+  val_every: 1000
+  checkpoint_every: 500

@@ -1,5 +1,6 @@
 #include "train/train_config.h"
 
+#include <cmath>
 #include <numbers>
 
 #include "data/categories.h"
@@ -44,7 +45,7 @@ core::ConfigSchema make_schema() {
   // The released code weighs its anchor term by 4 but sums it over the N anchors in metres; the
   // paper's (1/N) mean in cube units is about N * scale / 4 ~ 12x smaller, so 50 restores the
   // released code's balance between attention and keypoints.
-  s.add_double("loss.anc", 50, 0, 1000, "weight of the anchor loss (1/N mean, cube units)");
+  s.add_double("loss.anc", 4, 0, 1000, "weight of the anchor loss (1/N mean, cube units)");
   s.add_double("loss.mvc", 3, 0, 1000, "weight of the multi-view consistency loss");
   s.add_double("loss.cen", 1, 0, 1000, "weight of the centroid loss");
   s.add_double("loss.rot", 0.2, 0, 1000, "weight of the rotation loss");
@@ -56,6 +57,9 @@ core::ConfigSchema make_schema() {
   s.add_double("loss.theta_scale", 0.01, 0, 100, "scale of rho's angle (symmetric classes)");
   s.add_string("optim.name", "adam", {"adam", "sgd"}, "optimiser");
   s.add_double("optim.lr", 1e-4, 0, 10, "learning rate");
+  s.add_string("optim.schedule", "constant", {"constant", "cosine"},
+               "learning rate over the run: constant, or a cosine from optim.lr to optim.lr_min");
+  s.add_double("optim.lr_min", 0, 0, 10, "learning rate at the last step of a cosine schedule");
   s.add_double("optim.momentum", 0.9, 0, 1, "SGD momentum");
   s.add_double("optim.weight_decay", 0, 0, 1, "L2 weight decay");
   s.add_int("optim.accumulate", 8, 1, 4096, "pairs whose gradients make one step");
@@ -115,6 +119,14 @@ data::PairConfig pair_config(const core::Config& c, const std::string& split) {
   p.prior_jitter = c.get_double("data.prior_jitter");
   p.prior_rotation = c.get_double("data.prior_rotation_deg") * std::numbers::pi / 180.0;
   return p;
+}
+
+double scheduled_lr(const core::Config& c, int64_t step, int64_t total_steps) {
+  const double lr = c.get_double("optim.lr");
+  if (c.get_string("optim.schedule") == "constant" || total_steps <= 1) return lr;
+  const double lr_min = c.get_double("optim.lr_min");
+  const double progress = static_cast<double>(step) / static_cast<double>(total_steps - 1);
+  return lr_min + 0.5 * (lr - lr_min) * (1 + std::cos(std::numbers::pi * progress));
 }
 
 }  // namespace sixpack::train

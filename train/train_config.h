@@ -17,5 +17,7 @@ data::FrameSettings frame_settings(const core::Config& config);
 models::NetConfig net_config(const core::Config& config);
 // Pairs of the category's instances of `split` ("train" or "val").
 data::PairConfig pair_config(const core::Config& config, const std::string& split);
+// Learning rate of optimiser step `step` (0-based) of `total_steps` under optim.schedule.
+double scheduled_lr(const core::Config& config, int64_t step, int64_t total_steps);
 
 }  // namespace sixpack::train

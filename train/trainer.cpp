@@ -48,6 +48,9 @@ class Optimizer {
   float lr() const {
     return std::visit([](const auto& o) { return o.lr(); }, impl_);
   }
+  void set_lr(double lr) {
+    std::visit([lr](auto& o) { o.set_lr(static_cast<float>(lr)); }, impl_);
+  }
   std::map<std::string, core::Tensor<float>> state(const std::vector<std::string>& names) const {
     return std::visit([&](const auto& o) { return o.state(names); }, impl_);
   }
@@ -317,6 +320,7 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
           "{}/checkpoints",
           state.step, run_dir);
     }
+    optimizer.set_lr(scheduled_lr(config, state.step, total_steps));
     optimizer.step();
     ++state.step;
     window.grad_norm_sum += grad_norm;

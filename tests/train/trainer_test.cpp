@@ -144,5 +144,18 @@ TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
   EXPECT_THROW(train(smoke(root_, "run"), options), core::Error);
 }
 
+TEST(LearningRate, ConstantOrCosineFromLrToLrMin) {
+  const auto lr = [](const std::vector<std::string>& overrides, int64_t step) {
+    return scheduled_lr(core::Config::defaults(train_schema(), overrides), step, 101);
+  };
+  EXPECT_DOUBLE_EQ(lr({"optim.lr=0.001"}, 50), 0.001);
+  const std::vector<std::string> cosine{"optim.lr=0.001", "optim.schedule=cosine",
+                                        "optim.lr_min=0.0001"};
+  EXPECT_DOUBLE_EQ(lr(cosine, 0), 0.001);
+  EXPECT_NEAR(lr(cosine, 50), 0.00055, 1e-15);  // half way: the mean of the two
+  EXPECT_NEAR(lr(cosine, 100), 0.0001, 1e-15);
+  EXPECT_GT(lr(cosine, 25), lr(cosine, 26));
+}
+
 }  // namespace
 }  // namespace sixpack::train
