@@ -7,18 +7,6 @@
 
 namespace sixpack::eval {
 
-Keypoints anchor_keypoints_camera(const models::SixPackNet<float>::Output& output,
-                                  const core::PreparedFrame& frame, int anchor) {
-  const auto& kp = output.keypoints.value();  // [N, K, 3]
-  const int64_t k = kp.size(1);
-  Keypoints out(k, 3);
-  for (int64_t i = 0; i < k; ++i) {
-    const float* p = kp.data() + (anchor * k + i) * 3;
-    out.row(i) = frame.to_camera(Eigen::Vector3d(p[0], p[1], p[2])).transpose();
-  }
-  return out;
-}
-
 double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion) {
   double total = 0;
   for (int i = 0; i < from.rows(); ++i) {
@@ -41,14 +29,10 @@ std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat&
   if (!frame) return std::nullopt;
   autograd::NoGradGuard no_grad;
   const auto output = net_.forward(*frame);
-  const auto& confidence = output.confidence.value();
-  int anchor = 0;
-  if (centre_anchor || options_.centre_anchor) {
-    anchor = static_cast<int>(confidence.numel() / 2);  // the middle of the G^3 grid
-  } else {
-    confidence.array().maxCoeff(&anchor);
-  }
-  return Detection{anchor_keypoints_camera(output, *frame, anchor), prior};
+  const int64_t anchor = centre_anchor || options_.centre_anchor
+                             ? output.confidence.value().numel() / 2  // the middle of the G^3 grid
+                             : models::most_confident_anchor<float>(output);
+  return Detection{models::anchor_keypoints_camera<float>(output, *frame, anchor), prior};
 }
 
 std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(

@@ -81,9 +81,6 @@ class KeypointTracker {
   bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
 };
 
-// Keypoints [K, 3] of anchor `anchor` of a network output, in camera metres.
-Keypoints anchor_keypoints_camera(const models::SixPackNet<float>::Output& output,
-                                  const core::PreparedFrame& frame, int anchor);
 // Mean distance between corresponding keypoints after applying `motion` to `from`.
 double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion);
 

@@ -53,27 +53,6 @@ Var<T> anchor_features(const ParameterLookup<T>& params, const NetConfig& config
   return autograd::reshape(pooled, {n, -1});  // [N, 1, C] -> [N, C]
 }
 
-template <typename T>
-Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints(
-    const typename SixPackNet<T>::Output& output, const core::PreparedFrame& frame) {
-  const core::Tensor<T>& confidence = output.confidence.value();
-  const core::Tensor<T>& keypoints = output.keypoints.value();
-  core::check(confidence.numel() > 0 && keypoints.dim() == 3 &&
-                  keypoints.size(0) == confidence.numel() && keypoints.size(2) == 3,
-              "best_keypoints_camera: confidence {} and keypoints {} do not match",
-              core::shape_string(confidence.shape()), core::shape_string(keypoints.shape()));
-  Eigen::Index best = 0;
-  confidence.array().maxCoeff(&best);
-  const int64_t k = keypoints.size(1);
-  Eigen::Matrix<double, Eigen::Dynamic, 3> out(k, 3);
-  for (int64_t j = 0; j < k; ++j) {
-    const Eigen::Vector3d p(keypoints.at({best, j, 0}), keypoints.at({best, j, 1}),
-                            keypoints.at({best, j, 2}));
-    out.row(j) = frame.to_camera(p).transpose();
-  }
-  return out;
-}
-
 }  // namespace
 
 template <typename T>
@@ -120,13 +99,39 @@ typename SixPackNet<T>::Output SixPackNet<T>::forward(const core::PreparedFrame&
 template class SixPackNet<float>;
 template class SixPackNet<double>;
 
-Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
-    const SixPackNet<float>::Output& output, const core::PreparedFrame& frame) {
-  return best_keypoints<float>(output, frame);
+template <typename T>
+int64_t most_confident_anchor(const typename SixPackNet<T>::Output& output) {
+  const core::Tensor<T>& confidence = output.confidence.value();
+  core::check(confidence.numel() > 0, "most_confident_anchor: no anchors");
+  Eigen::Index best = 0;
+  confidence.array().maxCoeff(&best);
+  return best;
 }
-Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
-    const SixPackNet<double>::Output& output, const core::PreparedFrame& frame) {
-  return best_keypoints<double>(output, frame);
+
+template <typename T>
+Eigen::Matrix<double, Eigen::Dynamic, 3> anchor_keypoints_camera(
+    const typename SixPackNet<T>::Output& output, const core::PreparedFrame& frame,
+    int64_t anchor) {
+  const core::Tensor<T>& keypoints = output.keypoints.value();  // [N, K, 3]
+  core::check(
+      keypoints.dim() == 3 && keypoints.size(2) == 3 && anchor >= 0 && anchor < keypoints.size(0),
+      "anchor_keypoints_camera: anchor {} of keypoints {}", anchor,
+      core::shape_string(keypoints.shape()));
+  const int64_t k = keypoints.size(1);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> out(k, 3);
+  for (int64_t j = 0; j < k; ++j) {
+    const T* p = keypoints.data() + (anchor * k + j) * 3;
+    out.row(j) = frame.to_camera(Eigen::Vector3d(p[0], p[1], p[2])).transpose();
+  }
+  return out;
 }
+
+#define SIXPACK_INSTANTIATE_TRACKING(T)                                         \
+  template int64_t most_confident_anchor<T>(const SixPackNet<T>::Output&);      \
+  template Eigen::Matrix<double, Eigen::Dynamic, 3> anchor_keypoints_camera<T>( \
+      const SixPackNet<T>::Output&, const core::PreparedFrame&, int64_t);
+SIXPACK_INSTANTIATE_TRACKING(float)
+SIXPACK_INSTANTIATE_TRACKING(double)
+#undef SIXPACK_INSTANTIATE_TRACKING
 
 }  // namespace sixpack::models

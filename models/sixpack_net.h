@@ -38,11 +38,13 @@ class SixPackNet {
   autograd::ParameterStore<T> parameters_;
 };
 
-// Tracking: the keypoints of the most confident anchor, in camera metres ([K, 3]).
-Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
-    const SixPackNet<float>::Output& output, const core::PreparedFrame& frame);
-Eigen::Matrix<double, Eigen::Dynamic, 3> best_keypoints_camera(
-    const SixPackNet<double>::Output& output, const core::PreparedFrame& frame);
+// Tracking: the anchor of highest confidence, and the keypoints of one anchor in camera metres
+// ([K, 3]) of an output for `frame`.
+template <typename T>
+int64_t most_confident_anchor(const typename SixPackNet<T>::Output& output);
+template <typename T>
+Eigen::Matrix<double, Eigen::Dynamic, 3> anchor_keypoints_camera(
+    const typename SixPackNet<T>::Output& output, const core::PreparedFrame& frame, int64_t anchor);
 
 extern template class SixPackNet<float>;
 extern template class SixPackNet<double>;

@@ -141,12 +141,14 @@ TEST(SixPackNet, TrackingForwardRecordsNothing) {
   EXPECT_EQ(autograd::tape_size<float>(), 0u);
 }
 
-TEST(SixPackNet, BestKeypointsOfTheMostConfidentAnchorInCameraMetres) {
+TEST(SixPackNet, KeypointsOfTheMostConfidentAnchorInCameraMetres) {
   core::PreparedFrame frame = small_frame();
   SixPackNet<double>::Output out;
   out.confidence = autograd::constant(core::Tensor<double>({3}, {0.1, 0.7, 0.2}));
   out.keypoints = autograd::constant(autograd::random_tensor({3, 2, 3}, 9));
-  const auto k = best_keypoints_camera(out, frame);
+  ASSERT_EQ(most_confident_anchor<double>(out), 1);
+  const auto k = anchor_keypoints_camera<double>(out, frame, 1);
+  EXPECT_THROW(anchor_keypoints_camera<double>(out, frame, 3), core::Error);
   ASSERT_EQ(k.rows(), 2);
   for (int64_t j = 0; j < 2; ++j) {
     const Eigen::Vector3d p(out.keypoints.value().at({1, j, 0}),
