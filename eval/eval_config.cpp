@@ -8,6 +8,7 @@ namespace {
 core::ConfigSchema make_schema() {
   core::ConfigSchema s;
   s.add_int("seed", 1, 0, INT64_MAX, "seed of the initial-pose noise and frame sampling");
+  s.add_int("threads", 0, 0, 256, "tracking threads (0: one per core)");
   s.add_string("run.name", "eval", {}, "report directory name under run.root");
   s.add_string("run.root", "runs", {}, "folder holding run directories");
   s.add_string("sequences.root", "datasets/sequences", {}, "test sequences (NOCS layout)");

@@ -1,11 +1,13 @@
 #include "eval/evaluation.h"
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <thread>
 
 #include "core/errors.h"
 #include "core/io.h"
@@ -237,6 +239,17 @@ std::vector<RunSpec> run_specs(const core::Config& c,
   return specs;
 }
 
+// fn(0..n-1) on `threads` threads taking indices in turn.
+void parallel_for(size_t n, unsigned threads, const std::function<void(size_t)>& fn) {
+  std::atomic<size_t> next{0};
+  const auto work = [&] {
+    for (size_t i = next++; i < n; i = next++) fn(i);
+  };
+  std::vector<std::jthread> pool;
+  for (unsigned k = 1; k < std::min<size_t>(threads, n); ++k) pool.emplace_back(work);
+  work();
+}
+
 std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressFn& progress) {
   const std::string root = c.get_string("sequences.root");
   const bool present = fs::is_directory(root) && [&] {
@@ -282,6 +295,10 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
   const auto icp_points = static_cast<int>(c.get_int("icp.points"));
   const auto samples_per_category = static_cast<int>(c.get_int("report.sample_frames"));
   const double noise = c.get_double("init.noise");
+  const auto configured_threads = static_cast<unsigned>(c.get_int("threads"));
+  const unsigned threads = configured_threads > 0
+                               ? configured_threads
+                               : std::max(1u, std::thread::hardware_concurrency());
 
   std::vector<data::SequenceReader> readers;
   int64_t total_frames = 0;
@@ -322,14 +339,18 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
       }
     }
     std::map<std::string, int> drawn;
+    std::vector<TrackResult> step(tracks.size());
     for (int f = 0; f < n; ++f) {
       const data::SequenceFrame frame = reader.frame(f);
-      for (auto& t : tracks) {
-        if (!t.kept[static_cast<size_t>(f)]) continue;
+      // Tracks are independent, so they run on `threads` threads; each result depends on its
+      // own track alone, whatever the schedule.
+      parallel_for(tracks.size(), threads, [&](size_t i) {
+        Track& t = tracks[i];
+        if (!t.kept[static_cast<size_t>(f)]) return;
         const auto& gt = frame.instances[static_cast<size_t>(t.instance)];
         const auto start = Clock::now();
-        const TrackResult r =
-            t.started ? t.tracker->track(frame)
+        step[i] = t.started
+                      ? t.tracker->track(frame)
                       : t.tracker->init(frame,
                                         noisy_pose(gt.pose, noise,
                                                    mix(t.spec->noise_seed, s * 1000 + t.instance)),
@@ -337,6 +358,12 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
         ++t.frames;
         t.started = true;
+      });
+      for (size_t i = 0; i < tracks.size(); ++i) {
+        Track& t = tracks[i];
+        if (!t.kept[static_cast<size_t>(f)]) continue;
+        const auto& gt = frame.instances[static_cast<size_t>(t.instance)];
+        const TrackResult& r = step[i];
         FrameResult fr;
         if (!r.lost) fr.predicted = r.pose;
         fr.gt = gt.pose;

@@ -38,7 +38,7 @@ std::optional<core::Pose> register_usable(const std::vector<Eigen::Vector3d>& pr
     return std::nullopt;
   }
   // Open3D reduces its ICP sums over OpenMP threads in whatever order they finish; one thread
-  // keeps the baseline bit-reproducible (the eval runs one tracker at a time anyway).
+  // keeps the baseline bit-reproducible (the eval parallelises over tracks instead).
   omp_set_num_threads(1);
   const o3d::geometry::PointCloud source(previous);
   o3d::geometry::PointCloud target(current);

@@ -1,0 +1,78 @@
+// `sixpack eval` end to end on a tiny generated benchmark with a briefly trained smoke model: every
+// method tracks every frame, and the numbers do not depend on how many threads track.
+#include "eval/evaluation.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "eval/eval_config.h"
+#include "train/train_config.h"
+#include "train/trainer.h"
+
+namespace sixpack::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+class EvaluationTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = (fs::temp_directory_path() / ("sixpack_eval_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root_);
+    const core::Config smoke = core::Config::load(
+        train::train_schema(), "configs/smoke.yaml",
+        {"run.root=" + root_, "run.name=model", "schedule.steps=4", "schedule.val_every=4"});
+    train::train(smoke, {.quiet = true});
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static EvalResults run(int threads) {
+    const core::Config config = core::Config::defaults(
+        eval_schema(),
+        {"run.root=" + root_, "sequences.root=" + root_ + "/sequences", "sequences.scenes=1",
+         "sequences.frames=6", "models.mug=" + root_ + "/model",
+         "no_anchor.mug=" + root_ + "/model", "robustness.seeds=1", "robustness.drop_fraction=0.34",
+         "report.sample_frames=1", "threads=" + std::to_string(threads)});
+    const std::string out = root_ + "/report_" + std::to_string(threads);
+    fs::create_directories(out);
+    return evaluate(config, out);
+  }
+  static std::string root_;
+};
+std::string EvaluationTest::root_;
+
+TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
+  const EvalResults r = run(1);
+  ASSERT_EQ(r.categories, std::vector<std::string>{"mug"});
+  std::vector<std::string> names;
+  for (const auto& m : r.methods) {
+    names.push_back(m.name);
+    const Summary summary = m.overall().summary();
+    EXPECT_EQ(summary.frames, 6) << m.name;  // one mug, 6 frames
+    EXPECT_LT(summary.lost, summary.frames) << m.name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"ICP", "no-anchor", "ours w/o temporal",
+                                             "ours, centre anchor", "ours"}));
+  ASSERT_EQ(r.init_seeds.size(), 1u);
+  ASSERT_EQ(r.dropped_frames.size(), 1u);
+  EXPECT_EQ(r.dropped_frames[0].frames, 4);  // 2 of 6 frames removed, never the first
+  EXPECT_EQ(r.samples.size(), 1u);
+}
+
+TEST_F(EvaluationTest, ThreadsDoNotChangeTheNumbers) {
+  const EvalResults one = run(1), two = run(2);
+  ASSERT_EQ(one.methods.size(), two.methods.size());
+  for (size_t i = 0; i < one.methods.size(); ++i) {
+    const Summary a = one.methods[i].overall().summary(), b = two.methods[i].overall().summary();
+    EXPECT_EQ(a.percent_5deg_5cm, b.percent_5deg_5cm) << one.methods[i].name;
+    EXPECT_EQ(a.percent_iou25, b.percent_iou25) << one.methods[i].name;
+    EXPECT_DOUBLE_EQ(a.rotation_deg_all, b.rotation_deg_all) << one.methods[i].name;
+    EXPECT_DOUBLE_EQ(a.translation_cm_all, b.translation_cm_all) << one.methods[i].name;
+    EXPECT_EQ(a.lost, b.lost) << one.methods[i].name;
+  }
+}
+
+}  // namespace
+}  // namespace sixpack::eval
