@@ -202,11 +202,12 @@ ValidationScore validate(const Net& net, const std::vector<core::TrainingPair>& 
 // more than it holds).
 class PairSource {
  public:
-  PairSource(const core::Config& c, int64_t first, int64_t count) : next_(first) {
-    const std::string dir = c.get_string("data.dataset");
-    if (!dir.empty()) {
-      reader_.emplace(dir);
-      core::check(reader_->size() > 0, "{}: the dataset holds no pairs", dir);
+  PairSource(const core::Config& c, int64_t first, int64_t count)
+      : next_(first), frame_(frame_settings(c)) {
+    dir_ = c.get_string("data.dataset");
+    if (!dir_.empty()) {
+      reader_.emplace(dir_);
+      core::check(reader_->size() > 0, "{}: the dataset holds no pairs", dir_);
       return;
     }
     queue_.emplace(pair_config(c, "train"), static_cast<uint64_t>(c.get_int("seed")), first, count,
@@ -215,14 +216,31 @@ class PairSource {
   }
   core::TrainingPair next() {
     const int64_t index = next_++;
-    if (reader_) return reader_->read(index % reader_->size());
+    if (reader_) return checked(reader_->read(index % reader_->size()), index % reader_->size());
     auto pair = queue_->next();
     core::check(pair.has_value(), "train: the pair queue ended early at pair {}", index);
     return std::move(*pair);
   }
 
  private:
+  // A folder made with other frame settings would train silently on the wrong input.
+  core::TrainingPair checked(core::TrainingPair pair, int64_t index) const {
+    const int64_t grid = frame_.anchor_grid;
+    for (const core::PreparedFrame& f : pair.frames) {
+      core::check(f.anchors.size(0) == grid * grid * grid &&
+                      f.points.size(0) == frame_.num_points && f.rgb.size(1) == frame_.crop_size,
+                  "{}: pair {} has {} anchors, {} points and a {}-pixel crop, but the config "
+                  "wants {}, {} and {} (frame.anchor_grid, frame.num_points, frame.crop_size); "
+                  "make the dataset with this config",
+                  dir_, index, f.anchors.size(0), f.points.size(0), f.rgb.size(1),
+                  grid * grid * grid, frame_.num_points, frame_.crop_size);
+    }
+    return pair;
+  }
+
   int64_t next_;
+  data::FrameSettings frame_;
+  std::string dir_;
   std::optional<data::PairQueue> queue_;
   std::optional<data::DatasetReader> reader_;
 };

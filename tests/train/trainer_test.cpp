@@ -12,6 +12,7 @@
 #include "core/io.h"
 #include "core/safetensors.h"
 #include "data/pair_queue.h"
+#include "tests/testing/error_of.h"
 #include "train/checkpoint.h"
 #include "train/train_config.h"
 
@@ -98,6 +99,20 @@ TEST_F(TrainerTest, DatasetFolderTrainsLikeLivePairs) {
   from_disk.push_back("data.dataset=" + root_ + "/pairs");
   train(smoke(root_, "disk", from_disk), quiet);
   EXPECT_EQ(metrics(root_ + "/live"), metrics(root_ + "/disk"));
+}
+
+TEST_F(TrainerTest, DatasetMadeWithOtherFrameSettingsIsRefused) {
+  const core::Config config = smoke(root_, "unused");
+  data::make_dataset(pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), 2,
+                     1, root_ + "/pairs");
+  TrainOptions quiet;
+  quiet.quiet = true;
+  const auto run = smoke(root_, "no_anchor",
+                         {"schedule.steps=4", "schedule.checkpoint_every=4",
+                          "data.dataset=" + root_ + "/pairs", "frame.anchor_grid=1"});
+  const std::string message = testing::error_of([&] { train(run, quiet); });
+  EXPECT_NE(message.find(root_ + "/pairs: pair 0 has 27 anchors"), std::string::npos) << message;
+  EXPECT_NE(message.find("frame.anchor_grid"), std::string::npos) << message;
 }
 
 TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
