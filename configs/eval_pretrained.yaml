@@ -1,0 +1,18 @@
+# The default benchmark (6 scenes x 300 frames at 640x480) with the committed models of
+# models/pretrained/: every category, and the no-anchor ablation for the mug.
+# sixpack eval configs/eval_pretrained.yaml
+run:
+  name: eval_pretrained
+sequences:
+  root: datasets/sequences
+  scenes: 6
+  frames: 300
+models:
+  bottle: models/pretrained/bottle/weights.safetensors
+  bowl: models/pretrained/bowl/weights.safetensors
+  camera: models/pretrained/camera/weights.safetensors
+  can: models/pretrained/can/weights.safetensors
+  laptop: models/pretrained/laptop/weights.safetensors
+  mug: models/pretrained/mug/weights.safetensors
+no_anchor:
+  mug: models/pretrained/mug_noanchor/weights.safetensors
