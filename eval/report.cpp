@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -17,12 +18,17 @@ std::string number(double v, int digits = 1) {
   return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
 }
 
-// One Table I block: rows 5°5cm / IoU25 / R_err / T_err, a column per method.
-std::string table_block(const std::string& title, const std::vector<Summary>& columns) {
+// One Table I block: rows 5°5cm / IoU25 / R_err / T_err, a column per method. A column without
+// frames (no model for the category) is "-"; a `partial` one is marked "*".
+std::string table_block(const std::string& title, const std::vector<Summary>& columns,
+                        const std::vector<bool>& partial = {}) {
   std::string s;
   auto row = [&](const char* name, auto value) {
     s += fmt::format("| {} | {} |", title, name);
-    for (const auto& c : columns) s += " " + value(c) + " |";
+    for (size_t i = 0; i < columns.size(); ++i) {
+      const bool marked = i < partial.size() && partial[i];
+      s += " " + (columns[i].frames > 0 ? value(columns[i]) + (marked ? "*" : "") : "-") + " |";
+    }
     s += "\n";
   };
   row("5°5cm (%)", [](const Summary& c) { return number(c.percent_5deg_5cm); });
@@ -53,8 +59,16 @@ std::string main_table(const EvalResults& r) {
     s += table_block(category, columns);
   }
   std::vector<Summary> overall;
-  for (const auto& m : r.methods) overall.push_back(m.overall().summary());
-  return s + table_block("**overall**", overall);
+  std::vector<bool> partial;
+  for (const auto& m : r.methods) {
+    overall.push_back(m.overall().summary());
+    partial.push_back(m.by_category.size() < r.categories.size());
+  }
+  s += table_block("**overall**", overall, partial);
+  if (std::find(partial.begin(), partial.end(), true) != partial.end()) {
+    s += "\n\\* over the categories this method has a model for only.\n";
+  }
+  return s;
 }
 
 nlohmann::json method_json(const MethodResult& m) {
