@@ -10,17 +10,21 @@
 namespace sixpack::data {
 namespace {
 
+// Args: workers, image width (the training configs render 320x240; REAL275 is 640x480). Compare
+// with the trainer's consumption, ~21 pairs/s on one core (training log, `pairs_per_s`).
 void BM_PairsPerSecond(benchmark::State& state) {
   PairConfig config;
   config.category_id = 6;  // mug
+  const int width = static_cast<int>(state.range(1));
+  config.intrinsics = core::scaled_intrinsics(config.intrinsics, width, width * 3 / 4);
   PairQueue queue(config, /*seed=*/1, 0, /*count=*/-1, static_cast<int>(state.range(0)));
   for (int i = 0; i < 4; ++i) queue.next();  // warm-up: GL contexts, instance meshes
   for (auto _ : state) benchmark::DoNotOptimize(queue.next());
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_PairsPerSecond)
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgsProduct({{1, 2}, {320, 640}})
+    ->ArgNames({"workers", "width"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(10);
