@@ -1,0 +1,50 @@
+seed: 1  # seed of the initial-pose noise and frame sampling
+threads: 0  # tracking threads (0: one per core)
+run:
+  name: "eval_pretrained"  # report directory name under run.root
+  root: "runs/final"  # folder holding run directories
+sequences:
+  root: "datasets/sequences"  # test sequences (NOCS layout)
+  generate: true  # render the sequences first if root holds none
+  scenes: 6  # scenes to generate
+  frames: 300  # frames per scene to generate
+  width: 640  # image width (NOCS camera scaled)
+  height: 480  # image height
+  seed: 275  # seed of the generated scenes
+  max_frames: 0  # evaluate only the first N frames (0: all)
+models:
+  bottle: "models/pretrained/bottle/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  bowl: "models/pretrained/bowl/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  camera: "models/pretrained/camera/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  can: "models/pretrained/can/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  laptop: "models/pretrained/laptop/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  mug: "models/pretrained/mug/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+no_anchor:
+  bottle: ""  # no-anchor ablation run dir or weights
+  bowl: ""  # no-anchor ablation run dir or weights
+  camera: ""  # no-anchor ablation run dir or weights
+  can: ""  # no-anchor ablation run dir or weights
+  laptop: ""  # no-anchor ablation run dir or weights
+  mug: "models/pretrained/mug_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+methods:
+  icp: true  # Open3D point-to-plane ICP baseline
+  no_anchor: true  # KeypointNet-like ablation (needs no_anchor.*)
+  ours_no_temporal: true  # 6-PACK without temporal prediction
+  ours: true  # 6-PACK
+  ours_centre_anchor: true  # 6-PACK with the centre anchor's keypoints
+init:
+  noise: 0.02  # initial pose: GT + U(+-noise) per axis, metres
+robustness:
+  seeds: 5  # extra runs of ours with other init-noise seeds
+  drop_fraction: 0.14  # dropped-frames run (0: off)
+tracker:
+  candidate_search: false  # released code's 27 translation candidates
+  fixed_reference: false  # frame 0's keypoints as the reference
+  init_rounds: 10  # T of the initial refinement
+icp:
+  max_correspondence: 0.015  # metres
+  max_iterations: 50  # ICP iterations per frame
+  voxel: 0.004  # downsampling voxel, metres
+  points: 2000  # points cropped from the search cube
+report:
+  sample_frames: 3  # frames drawn per category
