@@ -3,7 +3,7 @@
 namespace sixpack::autograd {
 
 const std::vector<const char*>& op_names() {
-  static const std::vector<const char*> names = {
+  static const std::vector<const char*> kNames = {
       // elementwise
       "add", "sub", "mul", "div", "minimum", "maximum", "neg", "scale", "add_scalar", "relu",
       "leaky_relu", "sigmoid", "tanh", "exp", "log", "sqrt", "pow", "abs", "clamp", "asin", "acos",
@@ -15,7 +15,7 @@ const std::vector<const char*>& op_names() {
       // linear algebra, geometry and images
       "matmul", "linear", "cdist", "det3", "svd3", "kabsch_rotation", "conv2d",
       "upsample_bilinear"};
-  return names;
+  return kNames;
 }
 
 }  // namespace sixpack::autograd

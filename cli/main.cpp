@@ -157,7 +157,8 @@ int run_track(const std::string& weights, const std::string& sequence, int insta
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// Only CLI11's construction errors (a bug in the option table) can escape before the try below.
+int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   sixpack::core::tune_allocator();
   CLI::App app{"sixpack: category-level 6D pose tracking with anchor-based keypoints (6-PACK)"};
   app.require_subcommand(1);

@@ -99,7 +99,7 @@ typename Tensor<T>::ConstMatrixMap Tensor<T>::matrix(int64_t rows, int64_t cols)
 }
 
 template <typename T>
-Tensor<T> Tensor<T>::reshaped(Shape shape) const {
+Tensor<T> Tensor<T>::reshaped(const Shape& shape) const {
   check(shape_numel(shape) == numel(), "tensor: cannot reshape {} to {}", shape_string(shape_),
         shape_string(shape));
   Tensor<T> out;

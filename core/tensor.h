@@ -70,7 +70,7 @@ class Tensor {
   ArrayMap array() { return ArrayMap(data_.data(), numel()); }
   ConstArrayMap array() const { return ConstArrayMap(data_.data(), numel()); }
 
-  Tensor reshaped(Shape shape) const;  // same data, new shape (numel must agree)
+  Tensor reshaped(const Shape& shape) const;  // same data, new shape (numel must agree)
   void fill(T value);
   template <typename U>
   Tensor<U> cast() const {

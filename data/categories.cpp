@@ -16,12 +16,12 @@ std::vector<std::string> names() {
 
 const std::vector<Category>& categories() {
   // Typical extents follow the NOCS CAMERA/REAL objects: x = lens / handle side, y = up.
-  static const std::vector<Category> all = {
+  static const std::vector<Category> kAll = {
       {1, "bottle", true, {0.07, 0.22, 0.07}},  {2, "bowl", true, {0.15, 0.06, 0.15}},
       {3, "camera", false, {0.10, 0.09, 0.12}}, {4, "can", true, {0.066, 0.12, 0.066}},
       {5, "laptop", false, {0.31, 0.18, 0.28}}, {6, "mug", false, {0.12, 0.10, 0.085}},
   };
-  return all;
+  return kAll;
 }
 
 const Category& category_by_name(const std::string& name) {

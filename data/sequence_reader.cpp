@@ -288,6 +288,7 @@ std::vector<std::string> list_sequences(const std::string& root) {
   core::check(!scenes.empty(), "{}: no scene folders (with an intrinsics.txt)", root);
   std::sort(scenes.begin(), scenes.end());
   std::vector<std::string> out;
+  out.reserve(scenes.size());
   for (const auto& s : scenes) out.push_back(s.second);
   return out;
 }

@@ -105,6 +105,7 @@ std::optional<core::TrainingPair> PairGenerator::attempt(std::mt19937_64& rng) {
   const int n_distractors = distractors_.empty() ? 0
                                                  : std::uniform_int_distribution<int>(
                                                        0, config_.scene.max_distractors)(rng);
+  distractors.reserve(static_cast<size_t>(n_distractors));
   for (int i = 0; i < n_distractors; ++i)
     distractors.push_back(&instance(pick(distractors_, rng)).mesh);
   Layout layout = make_layout({&target.mesh}, distractors, config_.scene, rng);

@@ -45,8 +45,8 @@ core::ConfigSchema make_schema() {
 }  // namespace
 
 const core::ConfigSchema& eval_schema() {
-  static const core::ConfigSchema schema = make_schema();
-  return schema;
+  static const core::ConfigSchema kSchema = make_schema();
+  return kSchema;
 }
 
 data::SequenceSettings sequence_settings(const core::Config& c) {

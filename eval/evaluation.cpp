@@ -182,7 +182,7 @@ std::string draw_sample(const data::SequenceFrame& frame, const Track& track,
   cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
   std::vector<uint8_t> png;
   cv::imencode(".png", bgr, png);
-  const std::string name =
+  std::string name =
       fmt::format("frames/{}_scene{}_frame{:04d}.png", track.category, scene, frame.index);
   core::write_bytes_atomic(out_dir + "/" + name, png);
   return name;

@@ -295,7 +295,11 @@ struct Renderer::Impl {
   }
 
   ~Impl() {
-    make_current();
+    // A context that cannot be made current cannot be cleaned up; its memory goes with it.
+    if (OSMesaGetCurrentContext() != context.get() &&
+        !OSMesaMakeCurrent(context.get(), dummy_buffer.data(), GL_UNSIGNED_BYTE, 1, 1)) {
+      return;
+    }
     clear_cache();
     gl.DeleteFramebuffers(1, &framebuffer);
     gl.DeleteRenderbuffers(static_cast<GLsizei>(renderbuffers.size()), renderbuffers.data());
@@ -430,6 +434,8 @@ struct Renderer::Impl {
     for (GLuint i = 0; i < 4; ++i) {
       gl.EnableVertexAttribArray(i);
       gl.VertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                             // GL takes the attribute's byte offset as a pointer.
+                             // NOLINTNEXTLINE(performance-no-int-to-ptr)
                              reinterpret_cast<const void*>(offsets[i]));
     }
     if (!mesh.texture.empty()) m.texture = upload_texture(mesh.texture);

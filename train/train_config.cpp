@@ -75,8 +75,8 @@ core::ConfigSchema make_schema() {
 }  // namespace
 
 const core::ConfigSchema& train_schema() {
-  static const core::ConfigSchema schema = make_schema();
-  return schema;
+  static const core::ConfigSchema kSchema = make_schema();
+  return kSchema;
 }
 
 data::FrameSettings frame_settings(const core::Config& c) {

@@ -98,12 +98,12 @@ Terms pair_terms(const Net& net, const core::TrainingPair& pair, const losses::L
 
 // Loss terms in logging order.
 const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>>& term_fields() {
-  static const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>> fields = {
+  static const std::vector<std::pair<const char*, autograd::Var<float> Terms::*>> kFields = {
       {"anchor", &Terms::anchor},           {"mvc", &Terms::mvc},
       {"translation", &Terms::translation}, {"rotation", &Terms::rotation},
       {"separation", &Terms::separation},   {"silhouette", &Terms::silhouette},
       {"centroid", &Terms::centroid},       {"total", &Terms::total}};
-  return fields;
+  return kFields;
 }
 
 // Running means of the loss terms over a logging window.

@@ -51,9 +51,9 @@ GradFunction on2(F f) {
 // The broadcasting pairs every binary op is checked on: equal shapes, either side broadcast,
 // both sides broadcast, and a [1] scalar.
 const std::vector<std::pair<Shape, Shape>>& broadcast_cases() {
-  static const std::vector<std::pair<Shape, Shape>> cases = {
+  static const std::vector<std::pair<Shape, Shape>> kCases = {
       {{2, 3}, {2, 3}}, {{2, 3}, {3}}, {{3}, {2, 3}}, {{2, 1, 4}, {3, 1}}, {{1}, {2, 2}}};
-  return cases;
+  return kCases;
 }
 
 TEST(OpsGradcheck, AddSubMul) {

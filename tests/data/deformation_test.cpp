@@ -105,6 +105,7 @@ TEST(Deformation, RigidMotionOfAllHandlesMovesEverythingRigidly) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.9, Vector3d(1, 2, 3).normalized()).matrix();
   const Vector3d t(0.3, -1.2, 2.0);
   std::vector<Vector3d> targets;
+  targets.reserve(handles.size());
   for (int h : handles) targets.push_back(r * tube.positions[h] + t);
   ArapSolver solver(tube.positions, tube.triangles, handles);
   const std::vector<Vector3d> x =

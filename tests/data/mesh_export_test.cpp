@@ -17,11 +17,11 @@ namespace fs = std::filesystem;
 class MeshExport : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("sixpack_mesh_export_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir = fs::temp_directory_path() / ("sixpack_mesh_export_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
+  void TearDown() override { fs::remove_all(dir); }
+  fs::path dir;
 };
 
 // Every vertex of `loaded` matches a vertex of `original` in position, uv and normal.
@@ -44,7 +44,7 @@ TEST_F(MeshExport, GeneratedInstancesSurviveTheObjRoundTrip) {
   for (const Category& category : categories()) {
     SCOPED_TRACE(category.name);
     const core::Mesh original = generate_instance(category, 11);
-    const std::string path = write_instance(category, 11, dir_.string());
+    const std::string path = write_instance(category, 11, dir.string());
     EXPECT_EQ(fs::path(path).filename(), category.name + "_11.obj");
     const core::Mesh loaded = load_mesh(path);
     EXPECT_EQ(loaded.triangles.size(), original.triangles.size());
@@ -58,7 +58,7 @@ TEST_F(MeshExport, GeneratedInstancesSurviveTheObjRoundTrip) {
 
 TEST_F(MeshExport, VaryingVertexColoursAreWrittenPerVertex) {
   const core::Mesh original = load_mesh(std::string(SIXPACK_TEST_DATA_DIR) + "/tetra.ply");
-  const std::string path = (dir_ / "tetra.obj").string();
+  const std::string path = (dir / "tetra.obj").string();
   save_mesh_obj(original, path);
   const core::Mesh loaded = load_mesh(path);
   EXPECT_EQ(loaded.triangles.size(), 4u);
@@ -68,15 +68,15 @@ TEST_F(MeshExport, VaryingVertexColoursAreWrittenPerVertex) {
 
 TEST_F(MeshExport, WritesAtomicallyWithMatchingMtlAndNoLeftovers) {
   const Category& can = category_by_name("can");
-  const std::string path = (dir_ / "nested" / "my can.obj").string();
+  const std::string path = (dir / "nested" / "my can.obj").string();
   save_mesh_obj(generate_instance(can, 1), path);
   save_mesh_obj(generate_instance(can, 2), path);  // replaces the first
   const std::string obj = core::read_text(path);
   EXPECT_THAT(obj, ::testing::HasSubstr("mtllib my can.mtl"));
-  EXPECT_THAT(core::read_text((dir_ / "nested" / "my can.mtl").string()),
+  EXPECT_THAT(core::read_text((dir / "nested" / "my can.mtl").string()),
               ::testing::HasSubstr("map_Kd my can.png"));
   std::vector<std::string> names;
-  for (const auto& entry : fs::directory_iterator(dir_ / "nested")) {
+  for (const auto& entry : fs::directory_iterator(dir / "nested")) {
     names.push_back(entry.path().filename().string());
   }
   EXPECT_THAT(names, ::testing::UnorderedElementsAre("my can.obj", "my can.mtl", "my can.png"));
@@ -84,7 +84,7 @@ TEST_F(MeshExport, WritesAtomicallyWithMatchingMtlAndNoLeftovers) {
 }
 
 TEST_F(MeshExport, EmptyMeshIsAnErrorNamingThePath) {
-  const std::string path = (dir_ / "empty.obj").string();
+  const std::string path = (dir / "empty.obj").string();
   EXPECT_THAT([&] { save_mesh_obj(core::Mesh{}, path); },
               ::testing::ThrowsMessage<core::Error>(::testing::HasSubstr(path)));
   EXPECT_FALSE(fs::exists(path));

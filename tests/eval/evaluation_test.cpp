@@ -19,29 +19,29 @@ namespace fs = std::filesystem;
 class EvaluationTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = (fs::temp_directory_path() / ("sixpack_eval_" + std::to_string(::getpid()))).string();
-    fs::remove_all(root_);
+    root = (fs::temp_directory_path() / ("sixpack_eval_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root);
     const core::Config smoke = core::Config::load(
         train::train_schema(), "configs/smoke.yaml",
-        {"run.root=" + root_, "run.name=model", "schedule.steps=4", "schedule.val_every=4"});
+        {"run.root=" + root, "run.name=model", "schedule.steps=4", "schedule.val_every=4"});
     train::train(smoke, {.quiet = true});
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() { fs::remove_all(root); }
 
   static EvalResults run(int threads) {
     const core::Config config = core::Config::defaults(
         eval_schema(),
-        {"run.root=" + root_, "sequences.root=" + root_ + "/sequences", "sequences.scenes=1",
-         "sequences.frames=6", "models.mug=" + root_ + "/model",
-         "no_anchor.mug=" + root_ + "/model", "robustness.seeds=1", "robustness.drop_fraction=0.34",
-         "report.sample_frames=1", "threads=" + std::to_string(threads)});
-    const std::string out = root_ + "/report_" + std::to_string(threads);
+        {"run.root=" + root, "sequences.root=" + root + "/sequences", "sequences.scenes=1",
+         "sequences.frames=6", "models.mug=" + root + "/model", "no_anchor.mug=" + root + "/model",
+         "robustness.seeds=1", "robustness.drop_fraction=0.34", "report.sample_frames=1",
+         "threads=" + std::to_string(threads)});
+    const std::string out = root + "/report_" + std::to_string(threads);
     fs::create_directories(out);
     return evaluate(config, out);
   }
-  static std::string root_;
+  static std::string root;
 };
-std::string EvaluationTest::root_;
+std::string EvaluationTest::root;
 
 TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   const EvalResults r = run(1);

@@ -54,6 +54,7 @@ void check_whole_model(bool symmetric, bool recentred) {
   const models::SixPackNet<double> net(config, 5);
   const std::vector<std::string>& names = net.parameters().names();
   std::vector<core::Tensor<double>> inputs;
+  inputs.reserve(names.size());
   for (const auto& name : names) inputs.push_back(net.parameters().get(name).value());
   const auto f = [&](const Vars& v) {
     std::map<std::string, Var<double>> params;
@@ -71,6 +72,7 @@ void check_whole_model(bool symmetric, bool recentred) {
   EXPECT_GRADCHECK(f, inputs);
   // The check means something only if no layer is dead: every tensor gets a gradient.
   std::vector<Var<double>> leaves;
+  leaves.reserve(inputs.size());
   for (const auto& x : inputs) leaves.push_back(autograd::parameter(x));
   autograd::backward(f(leaves));
   for (size_t i = 0; i < names.size(); ++i) {

@@ -40,7 +40,8 @@ TEST(SixPackNet, RegistersNamedParametersWithPytorchInit) {
   for (const auto& name : p.names()) {
     const bool bias = name.ends_with(".bias");
     const auto& w = p.get(bias ? name.substr(0, name.size() - 5) + ".weight" : name).value();
-    const double bound = 1 / std::sqrt(static_cast<double>(w.numel() / w.size(0)));
+    const int64_t fan_in = w.numel() / w.size(0);  // rows are output channels
+    const double bound = 1 / std::sqrt(static_cast<double>(fan_in));
     const auto values = p.get(name).value().array();
     EXPECT_LE(values.abs().maxCoeff(), bound) << name;
     EXPECT_GT(values.abs().maxCoeff(), 0.5 * bound) << name;  // spread over the range

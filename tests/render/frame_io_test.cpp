@@ -21,15 +21,15 @@ namespace fs = std::filesystem;
 class FrameIo : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sixpack_frame_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    dir = fs::temp_directory_path() /
+          ("sixpack_frame_io_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string path(const std::string& name) const { return (dir / name).string(); }
 
-  fs::path dir_;
+  fs::path dir;
 };
 
 RenderedFrame random_frame(int width, int height, uint64_t seed) {
@@ -52,8 +52,8 @@ using sixpack::testing::error_of;
 
 TEST_F(FrameIo, RoundTripKeepsColourAndMaskAndDepthToHalfAMillimetre) {
   const RenderedFrame frame = random_frame(37, 23, 1);
-  save_frame(frame, dir_.string(), "0001");
-  const RenderedFrame loaded = load_frame(dir_.string(), "0001");
+  save_frame(frame, dir.string(), "0001");
+  const RenderedFrame loaded = load_frame(dir.string(), "0001");
   EXPECT_EQ(cv::norm(loaded.rgb, frame.rgb, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(loaded.mask, frame.mask, cv::NORM_INF), 0);
   ASSERT_EQ(loaded.depth.type(), CV_32FC1);
@@ -66,7 +66,7 @@ TEST_F(FrameIo, RoundTripKeepsColourAndMaskAndDepthToHalfAMillimetre) {
   const cv::Mat depth_mm = cv::imread(path("0001_depth.png"), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(depth_mm.type(), CV_16UC1);
   EXPECT_EQ(depth_mm.at<uint16_t>(1, 2), std::lround(frame.depth.at<float>(1, 2) * 1000.0));
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir_)) {
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
     EXPECT_EQ(entry.path().extension(), ".png") << "left-over temporary " << entry.path();
   }
 }
