@@ -103,7 +103,7 @@ Tensor<T> Tensor<T>::reshaped(const Shape& shape) const {
   check(shape_numel(shape) == numel(), "tensor: cannot reshape {} to {}", shape_string(shape_),
         shape_string(shape));
   Tensor<T> out;
-  out.shape_ = std::move(shape);
+  out.shape_ = shape;
   out.data_ = data_;
   return out;
 }
