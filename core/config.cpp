@@ -33,21 +33,21 @@ std::optional<T> from_chars_all(std::string_view s) {
 }
 
 std::optional<int64_t> parse_int(const std::string& s) {
-  static const std::regex pattern("[-+]?[0-9]+");
-  if (!std::regex_match(s, pattern)) return std::nullopt;
+  static const std::regex kInteger("[-+]?[0-9]+");
+  if (!std::regex_match(s, kInteger)) return std::nullopt;
   return from_chars_all<int64_t>(s);
 }
 
 std::optional<double> parse_double(const std::string& s) {
-  static const std::regex number(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-  static const std::regex inf(R"([-+]?\.(inf|Inf|INF))");
-  static const std::regex nan(R"(\.(nan|NaN|NAN))");
-  if (std::regex_match(s, inf)) {
+  static const std::regex kNumber(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
+  static const std::regex kInf(R"([-+]?\.(inf|Inf|INF))");
+  static const std::regex kNan(R"(\.(nan|NaN|NAN))");
+  if (std::regex_match(s, kInf)) {
     return s[0] == '-' ? -std::numeric_limits<double>::infinity()
                        : std::numeric_limits<double>::infinity();
   }
-  if (std::regex_match(s, nan)) return std::numeric_limits<double>::quiet_NaN();
-  if (!std::regex_match(s, number)) return std::nullopt;
+  if (std::regex_match(s, kNan)) return std::numeric_limits<double>::quiet_NaN();
+  if (!std::regex_match(s, kNumber)) return std::nullopt;
   return from_chars_all<double>(s);
 }
 
@@ -205,8 +205,8 @@ std::vector<std::string> split_path(const std::string& path) {
 }
 
 bool valid_path(const std::string& path) {
-  static const std::regex pattern(R"([A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*)");
-  return std::regex_match(path, pattern);
+  static const std::regex kKeyPath(R"([A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*)");
+  return std::regex_match(path, kKeyPath);
 }
 
 std::string join_path(const std::string& prefix, const std::string& key) {

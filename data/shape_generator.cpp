@@ -339,8 +339,8 @@ Profile mug_profile(Sampler& rng, MugShape& shape) {
 double outer_radius(const Part& body, int profile_rows, int segments, double y) {
   double best = 0;
   for (int k = 0; k + 1 < profile_rows; ++k) {
-    const Eigen::Vector3f a = body.mesh.positions[k * (segments + 1)];
-    const Eigen::Vector3f b = body.mesh.positions[(k + 1) * (segments + 1)];
+    const Eigen::Vector3f a = body.mesh.positions[static_cast<size_t>(k) * (segments + 1)];
+    const Eigen::Vector3f b = body.mesh.positions[static_cast<size_t>(k + 1) * (segments + 1)];
     if ((a.y() - y) * (b.y() - y) > 0 || a.y() == b.y()) continue;
     const double s = (y - a.y()) / (b.y() - a.y());
     best = std::max(best, a.x() + s * (b.x() - a.x()));
@@ -532,7 +532,7 @@ core::Mesh generate_instance(const Category& category, uint64_t seed,
 
 std::string write_instance(const Category& category, uint64_t seed, const std::string& directory,
                            const GeneratorOptions& options) {
-  const std::string path =
+  std::string path =
       (std::filesystem::path(directory) / fmt::format("{}_{}.obj", category.name, seed)).string();
   save_mesh_obj(generate_instance(category, seed, options), path);
   return path;

@@ -30,7 +30,7 @@ void write_png(const std::string& path, const cv::Mat& image) {
 
 cv::Mat read_png(const std::string& path, int type) {
   const std::vector<uint8_t> bytes = core::read_bytes(path);
-  const cv::Mat image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  cv::Mat image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
   core::check(!image.empty(), "{}: not a readable image", path);
   core::check(image.type() == type, "{}: expected a {} PNG, found {} ({}x{})", path, describe(type),
               describe(image.type()), image.cols, image.rows);

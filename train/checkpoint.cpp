@@ -32,12 +32,12 @@ core::SafetensorsFile weights_file(const RunState& state,
 
 // step_N.safetensors files of the run, oldest first.
 std::vector<std::pair<int64_t, fs::path>> step_checkpoints(const std::string& run_dir) {
-  static const std::regex pattern(R"(step_(\d+)\.safetensors)");
+  static const std::regex kStepFile(R"(step_(\d+)\.safetensors)");
   std::vector<std::pair<int64_t, fs::path>> found;
   std::smatch m;
   for (const auto& entry : fs::directory_iterator(run_dir + "/checkpoints")) {
     const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, m, pattern)) found.emplace_back(std::stoll(m[1]), entry.path());
+    if (std::regex_match(name, m, kStepFile)) found.emplace_back(std::stoll(m[1]), entry.path());
   }
   std::sort(found.begin(), found.end());
   return found;

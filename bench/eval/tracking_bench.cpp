@@ -30,8 +30,8 @@ struct Scene {
 };
 
 const Scene& scene() {
-  static const Scene s;
-  return s;
+  static const Scene kScene;
+  return kScene;
 }
 
 void BM_SixPackTrack(benchmark::State& state) {

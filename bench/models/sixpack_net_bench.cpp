@@ -15,9 +15,9 @@ namespace sixpack::models {
 namespace {
 
 const core::TrainingPair& default_pair() {
-  static const core::TrainingPair pair =
+  static const core::TrainingPair kPair =
       testing::make_synthetic_pair({.points = 500, .grid = 5, .crop = 64});
-  return pair;
+  return kPair;
 }
 
 NetConfig config(bool recentred) {

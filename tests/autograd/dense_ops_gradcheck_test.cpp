@@ -216,7 +216,8 @@ Tensor<double> naive_conv2d(const Tensor<double>& x, const Tensor<double>& w,
                             const Tensor<double>* b, int stride, int pad) {
   const int64_t batch = x.size(0), c_in = x.size(1), h = x.size(2), wd = x.size(3);
   const int64_t c_out = w.size(0), k = w.size(2);
-  const int64_t ho = (h + 2 * pad - k) / stride + 1, wo = (wd + 2 * pad - k) / stride + 1;
+  const int64_t ho = (h + int64_t{2} * pad - k) / stride + 1,
+                wo = (wd + int64_t{2} * pad - k) / stride + 1;
   Tensor<double> y({batch, c_out, ho, wo});
   for (int64_t n = 0; n < batch; ++n)
     for (int64_t o = 0; o < c_out; ++o)
@@ -317,6 +318,7 @@ TEST(DenseOps, UpsampleBilinearGradients) {
 template <typename T, typename F>
 std::vector<Tensor<double>> value_and_grads(const F& f, const std::vector<Tensor<double>>& inputs) {
   std::vector<Var<T>> vars;
+  vars.reserve(inputs.size());
   for (const auto& x : inputs) vars.push_back(parameter(x.template cast<T>()));
   const Var<T> y = f(vars);
   backward(y, random_tensor(y.shape(), 99).template cast<T>());

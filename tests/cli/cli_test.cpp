@@ -33,26 +33,26 @@ Outcome run(const std::string& args) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("sixpack_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
+    dir = fs::temp_directory_path() / ("sixpack_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { fs::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
+    std::string path = (dir / name).string();
     sixpack::core::write_text_atomic(path, text);
     return path;
   }
-  fs::path dir_;
+  fs::path dir;
 };
 
 TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {
   const std::string path =
-      write("bad.yaml", "run:\n  root: " + dir_.string() + "\noptim:\n  lrr: 0.1\n");
+      write("bad.yaml", "run:\n  root: " + dir.string() + "\noptim:\n  lrr: 0.1\n");
   const Outcome o = run("train " + path);
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find(path + ":4:3: optim.lrr:"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("optim.lr"), std::string::npos) << o.output;
-  EXPECT_FALSE(fs::exists(dir_ / "run")) << "nothing may be written for a bad config";
+  EXPECT_FALSE(fs::exists(dir / "run")) << "nothing may be written for a bad config";
 }
 
 TEST_F(CliTest, WrongTypeExitsTwo) {
@@ -75,11 +75,11 @@ TEST_F(CliTest, PrintConfigShowsResolvedOverride) {
 }
 
 TEST_F(CliTest, MissingMeshIsAnErrorNamingIt) {
-  const Outcome o = run("render --mesh " + (dir_ / "nope.obj").string() +
-                        " --pose '1 0 0 0 1 0 0 0 1 | 0 0 1' --out " + (dir_ / "out").string());
+  const Outcome o = run("render --mesh " + (dir / "nope.obj").string() +
+                        " --pose '1 0 0 0 1 0 0 0 1 | 0 0 1' --out " + (dir / "out").string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("nope.obj"), std::string::npos) << o.output;
-  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace

@@ -19,13 +19,13 @@ using ::testing::HasSubstr;
 class Safetensors : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("sixpack_safetensors_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    dir = fs::temp_directory_path() /
+          ("sixpack_safetensors_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  void TearDown() override { fs::remove_all(dir); }
+  std::string path(const std::string& name) const { return (dir / name).string(); }
 
   // Writes `bytes` to a file and returns the message of the Error loading it raises.
   std::string load_error(const std::vector<uint8_t>& bytes) {
@@ -41,7 +41,7 @@ class Safetensors : public ::testing::Test {
     return "";
   }
 
-  fs::path dir_;
+  fs::path dir;
 };
 
 // A file made of a given header text (padded to 8 bytes) and data.

@@ -84,7 +84,7 @@ TEST_F(SphereFixture, PixelIndicesPointAtTheSampledPixels) {
     const int64_t index = frame->pixel_index[i];
     ASSERT_GE(index, 0);
     ASSERT_LT(index, 64 * 64);
-    const cv::Vec3b colour =
+    const cv::Vec3b& colour =
         crop.at<cv::Vec3b>(static_cast<int>(index / 64), static_cast<int>(index % 64));
     EXPECT_NEAR(colour[0], uv.x(), tolerance);
     EXPECT_NEAR(colour[1], uv.y(), tolerance);

@@ -62,6 +62,7 @@ TEST(BoxMesh, OutwardCounterClockwiseFaces) {
 
 TEST(MakeLayout, ObjectsDoNotOverlapAndCarryTheirIds) {
   std::vector<core::Mesh> meshes;
+  meshes.reserve(8);
   for (int i = 0; i < 8; ++i) meshes.push_back(box_mesh({0.05f, 0.05f, 0.05f}, {1, 1, 1}));
   std::vector<const core::Mesh*> annotated, distractors;
   for (int i = 0; i < 8; ++i) (i < 5 ? annotated : distractors).push_back(&meshes[i]);

@@ -68,12 +68,12 @@ TEST(InstanceSplit, SplitNamesRoundTripAndUnknownIsAnError) {
 class Manifest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("sixpack_split_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
+    dir = fs::temp_directory_path() / ("sixpack_split_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  void TearDown() override { fs::remove_all(dir); }
+  std::string file(const std::string& name) const { return (dir / name).string(); }
+  fs::path dir;
 };
 
 TEST_F(Manifest, BuiltInstancesAreWrittenAndTheManifestRoundTrips) {

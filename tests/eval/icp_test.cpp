@@ -31,6 +31,7 @@ std::vector<Eigen::Vector3d> box_surface(int n, uint64_t seed) {
 std::vector<Eigen::Vector3d> in_camera(const std::vector<Eigen::Vector3d>& points,
                                        const core::Pose& pose) {
   std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
   for (const auto& p : points) out.push_back(pose.apply(p));
   return out;
 }

@@ -28,7 +28,7 @@ core::Pose shifted(const core::Pose& pose, const Eigen::Vector3d& offset) {
   return p;
 }
 
-FrameResult frame(std::optional<core::Pose> predicted, bool symmetric = false) {
+FrameResult frame(const std::optional<core::Pose>& predicted, bool symmetric = false) {
   return {predicted, gt_pose(), Eigen::Vector3d(0.1, 0.2, 0.06), symmetric};
 }
 

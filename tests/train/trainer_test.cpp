@@ -45,18 +45,18 @@ std::vector<nlohmann::json> metrics(const std::string& run_dir) {
 class TrainerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = (fs::temp_directory_path() / ("sixpack_train_" + std::to_string(::getpid()))).string();
-    fs::remove_all(root_);
+    root = (fs::temp_directory_path() / ("sixpack_train_" + std::to_string(::getpid()))).string();
+    fs::remove_all(root);
   }
-  void TearDown() override { fs::remove_all(root_); }
-  std::string root_;
+  void TearDown() override { fs::remove_all(root); }
+  std::string root;
 };
 
 TEST_F(TrainerTest, LossDecreasesOnSmokeConfig) {
   TrainOptions options;
   options.quiet = true;
   const TrainResult r =
-      train(smoke(root_, "loss",
+      train(smoke(root, "loss",
                   {"schedule.steps=150", "schedule.log_every=30", "schedule.checkpoint_every=150"}),
             options);
   EXPECT_EQ(r.steps, 150);
@@ -69,20 +69,20 @@ TEST_F(TrainerTest, LossDecreasesOnSmokeConfig) {
 TEST_F(TrainerTest, ResumeAfterInterruptionMatchesUninterruptedRun) {
   TrainOptions quiet;
   quiet.quiet = true;
-  train(smoke(root_, "whole"), quiet);
+  train(smoke(root, "whole"), quiet);
 
   // Interrupted after 6 steps: checkpoints exist at step 4 only, metrics were logged to step 6
   // (as after a kill -9 between checkpoints); resuming truncates to the checkpoint and replays.
   TrainOptions interrupted = quiet;
   interrupted.stop_after = 6;
-  train(smoke(root_, "split"), interrupted);
+  train(smoke(root, "split"), interrupted);
   TrainOptions resume = quiet;
-  resume.resume_dir = root_ + "/split";
-  const TrainResult r = train(load_run_config(root_ + "/split"), resume);
+  resume.resume_dir = root + "/split";
+  const TrainResult r = train(load_run_config(root + "/split"), resume);
   EXPECT_EQ(r.steps, 20);
 
-  const auto a = metrics(root_ + "/whole");
-  const auto b = metrics(root_ + "/split");
+  const auto a = metrics(root + "/whole");
+  const auto b = metrics(root + "/split");
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "line " << i;
 }
@@ -91,27 +91,27 @@ TEST_F(TrainerTest, DatasetFolderTrainsLikeLivePairs) {
   TrainOptions quiet;
   quiet.quiet = true;
   const std::vector<std::string> short_run = {"schedule.steps=4", "schedule.checkpoint_every=4"};
-  train(smoke(root_, "live", short_run), quiet);
-  const core::Config config = smoke(root_, "unused", short_run);
+  train(smoke(root, "live", short_run), quiet);
+  const core::Config config = smoke(root, "unused", short_run);
   data::make_dataset(pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), 8,
-                     1, root_ + "/pairs");
+                     1, root + "/pairs");
   auto from_disk = short_run;
-  from_disk.push_back("data.dataset=" + root_ + "/pairs");
-  train(smoke(root_, "disk", from_disk), quiet);
-  EXPECT_EQ(metrics(root_ + "/live"), metrics(root_ + "/disk"));
+  from_disk.push_back("data.dataset=" + root + "/pairs");
+  train(smoke(root, "disk", from_disk), quiet);
+  EXPECT_EQ(metrics(root + "/live"), metrics(root + "/disk"));
 }
 
 TEST_F(TrainerTest, DatasetMadeWithOtherFrameSettingsIsRefused) {
-  const core::Config config = smoke(root_, "unused");
+  const core::Config config = smoke(root, "unused");
   data::make_dataset(pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), 2,
-                     1, root_ + "/pairs");
+                     1, root + "/pairs");
   TrainOptions quiet;
   quiet.quiet = true;
-  const auto run = smoke(root_, "no_anchor",
+  const auto run = smoke(root, "no_anchor",
                          {"schedule.steps=4", "schedule.checkpoint_every=4",
-                          "data.dataset=" + root_ + "/pairs", "frame.anchor_grid=1"});
+                          "data.dataset=" + root + "/pairs", "frame.anchor_grid=1"});
   const std::string message = testing::error_of([&] { train(run, quiet); });
-  EXPECT_NE(message.find(root_ + "/pairs: pair 0 has 27 anchors"), std::string::npos) << message;
+  EXPECT_NE(message.find(root + "/pairs: pair 0 has 27 anchors"), std::string::npos) << message;
   EXPECT_NE(message.find("frame.anchor_grid"), std::string::npos) << message;
 }
 
@@ -119,10 +119,10 @@ TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
   TrainOptions options;
   options.quiet = true;
   options.stop_after = 4;
-  train(smoke(root_, "run"), options);
-  options.resume_dir = root_ + "/run";
+  train(smoke(root, "run"), options);
+  options.resume_dir = root + "/run";
   try {
-    train(smoke(root_, "run", {"optim.lr=0.5"}), options);
+    train(smoke(root, "run", {"optim.lr=0.5"}), options);
     FAIL() << "expected an error";
   } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("was trained with config"), std::string::npos) << e.what();
@@ -133,30 +133,30 @@ TEST_F(TrainerTest, NonFiniteLossStopsWithDiagnosticCheckpoint) {
   TrainOptions options;
   options.quiet = true;
   options.stop_after = 4;
-  train(smoke(root_, "diverge"), options);
+  train(smoke(root, "diverge"), options);
   // A weight gone NaN (as after a divergence) in the checkpoint the run resumes from.
-  const std::string checkpoint = latest_checkpoint(root_ + "/diverge");
+  const std::string checkpoint = latest_checkpoint(root + "/diverge");
   core::SafetensorsFile file = core::load_safetensors(checkpoint);
   file.f32.at("model.keypoint.fc2.bias")[0] = std::numeric_limits<float>::quiet_NaN();
   core::save_safetensors(checkpoint, file);
-  options.resume_dir = root_ + "/diverge";
+  options.resume_dir = root + "/diverge";
   try {
-    train(load_run_config(root_ + "/diverge"), options);
+    train(load_run_config(root + "/diverge"), options);
     FAIL() << "expected the run to stop";
   } catch (const core::Error& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("is not finite at step 4"), std::string::npos) << message;
     EXPECT_NE(message.find("loss term '"), std::string::npos) << message;
   }
-  EXPECT_TRUE(fs::exists(root_ + "/diverge/checkpoints/diagnostic_step_4.safetensors"));
+  EXPECT_TRUE(fs::exists(root + "/diverge/checkpoints/diagnostic_step_4.safetensors"));
 }
 
 TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
   TrainOptions options;
   options.quiet = true;
   options.stop_after = 4;
-  train(smoke(root_, "run"), options);
-  EXPECT_THROW(train(smoke(root_, "run"), options), core::Error);
+  train(smoke(root, "run"), options);
+  EXPECT_THROW(train(smoke(root, "run"), options), core::Error);
 }
 
 TEST(LearningRate, ConstantOrCosineFromLrToLrMin) {
