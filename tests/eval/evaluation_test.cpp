@@ -24,7 +24,9 @@ class EvaluationTest : public ::testing::Test {
     const core::Config smoke = core::Config::load(
         train::train_schema(), "configs/smoke.yaml",
         {"run.root=" + root, "run.name=model", "schedule.steps=4", "schedule.val_every=4"});
-    train::train(smoke, {.quiet = true});
+    train::TrainOptions options;
+    options.quiet = true;
+    train::train(smoke, options);
   }
   static void TearDownTestSuite() { fs::remove_all(root); }
 
