@@ -2,13 +2,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::core {
 namespace {
@@ -16,17 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class Safetensors : public ::testing::Test {
+class Safetensors : public testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("sixpack_safetensors_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-
   // Writes `bytes` to a file and returns the message of the Error loading it raises.
   std::string load_error(const std::vector<uint8_t>& bytes) {
     const std::string file = path("bad.safetensors");
@@ -40,8 +31,6 @@ class Safetensors : public ::testing::Test {
     ADD_FAILURE() << "loading did not fail";
     return "";
   }
-
-  fs::path dir;
 };
 
 // A file made of a given header text (padded to 8 bytes) and data.

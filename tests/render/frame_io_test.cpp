@@ -1,7 +1,6 @@
 #include "render/frame_io.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <functional>
@@ -12,25 +11,14 @@
 #include "core/errors.h"
 #include "core/io.h"
 #include "tests/testing/error_of.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::render {
 namespace {
 
 namespace fs = std::filesystem;
 
-class FrameIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() /
-          ("sixpack_frame_io_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string path(const std::string& name) const { return (dir / name).string(); }
-
-  fs::path dir;
-};
+class FrameIo : public testing::TempDirTest {};
 
 RenderedFrame random_frame(int width, int height, uint64_t seed) {
   std::mt19937_64 rng(seed);
