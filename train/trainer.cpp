@@ -216,7 +216,10 @@ class PairSource {
   }
   core::TrainingPair next() {
     const int64_t index = next_++;
-    if (reader_) return checked(reader_->read(index % reader_->size()), index % reader_->size());
+    if (reader_) {
+      const int64_t stored = index % reader_->size();
+      return checked(reader_->read(stored), stored);
+    }
     auto pair = queue_->next();
     core::check(pair.has_value(), "train: the pair queue ended early at pair {}", index);
     return std::move(*pair);
