@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -53,6 +54,14 @@ Pose Pose::operator*(const Pose& other) const {
 double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   const double c = std::clamp(((a.transpose() * b).trace() - 1.0) / 2.0, -1.0, 1.0);
   return std::acos(c);
+}
+
+Pose interpolate(const Pose& a, const Pose& b, double w) {
+  const Eigen::AngleAxisd turn(b.R * a.R.transpose());  // a to b, in the outer frame
+  Pose out;
+  out.R = Eigen::AngleAxisd(w * turn.angle(), turn.axis()).toRotationMatrix() * a.R;
+  out.t = (1.0 - w) * a.t + w * b.t;
+  return out;
 }
 
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {

@@ -23,6 +23,9 @@ struct Pose {
 
 // Geodesic angle between two rotations, radians in [0, pi].
 double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
+// The pose a fraction w of the way from a to b: rotation along the geodesic (slerp),
+// translation linearly; w = 0 gives a, w = 1 gives b.
+Pose interpolate(const Pose& a, const Pose& b, double w);
 // Projects any 3x3 matrix onto SO(3) (nearest rotation in the Frobenius norm).
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 

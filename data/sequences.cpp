@@ -65,13 +65,14 @@ struct SceneInstances {
   std::vector<InstanceInfo> infos;  // the annotated ones
 };
 
-// One test instance per category (scene k takes each category's k-th test instance, cycling),
+// One instance per category of settings.split (scene k takes each category's k-th, cycling),
 // and `distractors` train instances of random categories.
 SceneInstances scene_instances(const SequenceSettings& settings, int scene, std::mt19937_64& rng) {
   SceneInstances out;
   for (const Category& c : categories()) {
-    const std::vector<InstanceRecord> test = source_instances(settings.instances, c, Split::kTest);
-    const InstanceRecord& record = test[static_cast<size_t>(scene) % test.size()];
+    const std::vector<InstanceRecord> held_out =
+        source_instances(settings.instances, c, settings.split);
+    const InstanceRecord& record = held_out[static_cast<size_t>(scene) % held_out.size()];
     out.meshes.push_back(load_instance(record));
     out.infos.push_back({static_cast<int>(out.infos.size()) + 1, c.id, instance_name(record), ""});
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "data/instance_split.h"
 #include "data/scene_generator.h"
 #include "data/sequence_reader.h"
 #include "render/depth_noise.h"
@@ -25,9 +26,10 @@ struct SequenceSettings {
   double trajectory_seconds = 10.0;
   core::Intrinsics intrinsics;  // NOCS REAL275 camera
   uint64_t seed = 275;
-  InstanceSource instances;  // the test split is annotated; distractors come from train
-  int distractors = 3;       // train instances of random categories, not annotated
-  int occluders = 2;         // boxes standing among the objects
+  InstanceSource instances;    // the `split` instances are annotated; distractors come from train
+  Split split = Split::kTest;  // kVal: validation sequences, for tuning the tracker
+  int distractors = 3;         // train instances of random categories, not annotated
+  int occluders = 2;           // boxes standing among the objects
   double min_distance = 0.55, max_distance = 1.1;   // camera to the look-at point, metres
   double min_elevation = 0.4, max_elevation = 1.0;  // radians above the table
   double look_wander = 0.08;  // look-at point's slow drift, metres (objects leave the image)

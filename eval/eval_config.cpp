@@ -1,6 +1,8 @@
 #include "eval/eval_config.h"
 
 #include "data/categories.h"
+#include "data/instance_split.h"
+#include "eval/tracker.h"
 
 namespace sixpack::eval {
 
@@ -18,6 +20,8 @@ core::ConfigSchema make_schema() {
   s.add_int("sequences.width", 640, 32, 4096, "image width (NOCS camera scaled)");
   s.add_int("sequences.height", 480, 32, 4096, "image height");
   s.add_int("sequences.seed", 275, 0, INT64_MAX, "seed of the generated scenes");
+  s.add_string("sequences.split", "test", {"test", "val"},
+               "instances to film: test (the benchmark) or val (tuning the tracker)");
   s.add_int("sequences.max_frames", 0, 0, 100000, "evaluate only the first N frames (0: all)");
   for (const auto& category : data::categories()) {
     s.add_string("models." + category.name, "", {},
@@ -35,6 +39,13 @@ core::ConfigSchema make_schema() {
   s.add_bool("tracker.candidate_search", false, "released code's 27 translation candidates");
   s.add_bool("tracker.fixed_reference", false, "frame 0's keypoints as the reference");
   s.add_int("tracker.init_rounds", 10, 1, 100, "T of the initial refinement");
+  const TrackerOptions tracker;
+  s.add_int("tracker.num_points", tracker.num_points, 0, 100000,
+            "points per frame for ours (0: the model's training setting)");
+  s.add_double("tracker.measurement_gain", tracker.measurement_gain, 0.01, 1,
+               "ours: fraction of the way from the prediction to the keypoint pose (1: paper)");
+  s.add_double("tracker.velocity_gain", tracker.velocity_gain, 0, 1,
+               "ours: fraction of each motion surprise taken into the velocity (1: paper)");
   s.add_double("icp.max_correspondence", 0.015, 1e-4, 1, "metres");
   s.add_int("icp.max_iterations", 50, 1, 10000, "ICP iterations per frame");
   s.add_double("icp.voxel", 0.004, 0, 0.1, "downsampling voxel, metres");
@@ -54,6 +65,7 @@ data::SequenceSettings sequence_settings(const core::Config& c) {
   s.scenes = static_cast<int>(c.get_int("sequences.scenes"));
   s.frames = static_cast<int>(c.get_int("sequences.frames"));
   s.seed = static_cast<uint64_t>(c.get_int("sequences.seed"));
+  s.split = data::split_from_name(c.get_string("sequences.split"));
   s.intrinsics =
       core::scaled_intrinsics(s.intrinsics, static_cast<int>(c.get_int("sequences.width")),
                               static_cast<int>(c.get_int("sequences.height")));

@@ -209,6 +209,9 @@ std::vector<RunSpec> run_specs(const core::Config& c,
   base.candidate_search = c.get_bool("tracker.candidate_search");
   base.fixed_reference = c.get_bool("tracker.fixed_reference");
   base.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
+  base.measurement_gain = c.get_double("tracker.measurement_gain");
+  base.velocity_gain = c.get_double("tracker.velocity_gain");
+  base.num_points = static_cast<int>(c.get_int("tracker.num_points"));
   const auto seed = static_cast<uint64_t>(c.get_int("seed"));
   std::vector<RunSpec> specs;
   if (c.get_bool("methods.icp")) specs.push_back({"ICP", Group::kMain, nullptr, base, seed});

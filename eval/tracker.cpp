@@ -15,11 +15,32 @@ double keypoint_residual(const Keypoints& from, const Keypoints& to, const core:
   return from.rows() > 0 ? total / static_cast<double>(from.rows()) : 0.0;
 }
 
+void MotionFilter::reset(const core::Pose& pose) {
+  pose_ = pose;
+  velocity_ = core::Pose::identity();
+}
+
+const core::Pose& MotionFilter::update(const core::Pose& measured) {
+  // x = x_pred + alpha r, v = v + beta r, with the residual r = measured - x_pred taken on SE(3).
+  const core::Pose previous = pose_;
+  pose_ = core::interpolate(predict(), measured, alpha_);
+  velocity_ = core::interpolate(velocity_, measured * previous.inverse(), beta_);
+  return pose_;
+}
+
 KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
                                  const data::FrameSettings& settings,
                                  const core::Intrinsics& intrinsics, const TrackerOptions& options,
                                  uint64_t seed)
-    : net_(net), settings_(settings), intrinsics_(intrinsics), options_(options), rng_(seed) {}
+    : net_(net),
+      settings_(settings),
+      intrinsics_(intrinsics),
+      options_(options),
+      rng_(seed),
+      filter_(options.temporal ? options.measurement_gain : 1.0,
+              options.temporal ? options.velocity_gain : 0.0) {
+  if (options.num_points > 0) settings_.num_points = options.num_points;
+}
 
 std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat& rgb,
                                                                   const cv::Mat& depth,
@@ -62,8 +83,7 @@ std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(
 TrackResult KeypointTracker::init(const cv::Mat& rgb, const cv::Mat& depth,
                                   const core::Pose& initial, const Eigen::Vector3d& extents) {
   extents_ = extents;
-  velocity_ = core::Pose::identity();
-  pose_ = initial;
+  filter_.reset(initial);
   return acquire(rgb, depth, initial, true);
 }
 
@@ -72,6 +92,7 @@ TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
   // Refinement: move the pose to the keypoint centroid T times; keep the round whose pose lay
   // closest to the centroid it produced (the most self-consistent one).
   core::Pose prior = start;
+  core::Pose best = start;
   double best_gap = std::numeric_limits<double>::infinity();
   need_reference_ = true;
   for (int round = 0; round < options_.init_rounds; ++round) {
@@ -81,15 +102,16 @@ TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
     const double gap = (centroid - prior.t).norm();
     if (gap < best_gap) {
       best_gap = gap;
-      pose_ = prior;
+      best = prior;
       reference_ = detection->keypoints;
       need_reference_ = false;
     }
     prior.t = centroid;
   }
-  if (need_reference_) return TrackResult{pose_, true, Keypoints()};
-  reference_pose_ = pose_;
-  return TrackResult{pose_, false, reference_};
+  if (need_reference_) return TrackResult{filter_.pose(), true, Keypoints()};
+  filter_.reset(best);
+  reference_pose_ = best;
+  return TrackResult{best, false, reference_};
 }
 
 bool KeypointTracker::implausible(const core::Pose& from, const core::Pose& to) const {
@@ -102,14 +124,13 @@ bool KeypointTracker::implausible(const core::Pose& from, const core::Pose& to) 
 TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
   // One lost frame continues the motion; after that the pose holds, so an object that stays
   // hidden is searched for where it was last seen instead of drifting away.
-  pose_ = predicted;
-  velocity_ = core::Pose::identity();
+  filter_.reset(predicted);
   need_reference_ = true;
-  return TrackResult{pose_, true, Keypoints()};
+  return TrackResult{predicted, true, Keypoints()};
 }
 
 TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
-  const core::Pose predicted = options_.temporal ? velocity_ * pose_ : pose_;
+  const core::Pose predicted = filter_.predict();
   std::optional<Detection> detection = options_.candidate_search && !need_reference_
                                            ? detect_with_search(rgb, depth, predicted)
                                            : detect(rgb, depth, predicted, false);
@@ -117,23 +138,22 @@ TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   // Seen again after a lost stretch: re-centre on the object as at the first frame.
   if (need_reference_) return acquire(rgb, depth, predicted, false);
   // Keypoints move with the object: current = motion * reference (camera frame).
-  const core::Pose motion = core::kabsch(reference_, detection->keypoints);
-  const core::Pose previous = pose_;
-  pose_ = motion * reference_pose_;
-  if (!pose_.R.allFinite() || !pose_.t.allFinite()) return extrapolate(predicted);
-  velocity_ = pose_ * previous.inverse();
-  if (implausible(previous, pose_)) {
-    pose_ = predicted;
-    velocity_ = core::Pose::identity();
+  const core::Pose measured = core::kabsch(reference_, detection->keypoints) * reference_pose_;
+  if (!measured.R.allFinite() || !measured.t.allFinite()) return extrapolate(predicted);
+  if (implausible(filter_.pose(), measured)) {
+    filter_.reset(predicted);
     reference_ = detection->keypoints;
-    reference_pose_ = pose_;
-    return TrackResult{pose_, false, detection->keypoints};
+    reference_pose_ = predicted;
+    return TrackResult{predicted, false, detection->keypoints};
   }
+  const core::Pose& pose = filter_.update(measured);
+  // The next motion is measured from these keypoints, which show the object at `measured`: the
+  // chain of measurements stays whole, the filter only smooths what is reported and predicted.
   if (!options_.fixed_reference) {
     reference_ = detection->keypoints;
-    reference_pose_ = pose_;
+    reference_pose_ = measured;
   }
-  return TrackResult{pose_, false, detection->keypoints};
+  return TrackResult{pose, false, detection->keypoints};
 }
 
 }  // namespace sixpack::eval

@@ -18,11 +18,38 @@ namespace sixpack::eval {
 
 using Keypoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // [K, 3], camera metres
 
+// An alpha-beta filter on SE(3) poses (camera from object): it predicts with a smoothed
+// inter-frame motion and moves the prediction a fraction `alpha` of the way to each measurement;
+// `beta` is the fraction of each measured change's surprise taken into the velocity.
+// alpha = beta = 1 is the paper's constant-velocity model (the output is the measurement, the
+// velocity the last change); alpha = 1, beta = 0 keeps the previous pose as the prediction.
+class MotionFilter {
+ public:
+  MotionFilter(double alpha, double beta) : alpha_(alpha), beta_(beta) {}
+  void reset(const core::Pose& pose);  // at rest at `pose`
+  core::Pose predict() const { return velocity_ * pose_; }
+  const core::Pose& update(const core::Pose& measured);  // the filtered pose
+  const core::Pose& pose() const { return pose_; }
+
+ private:
+  double alpha_, beta_;
+  core::Pose pose_, velocity_;  // velocity: last smoothed inter-frame change (camera frame)
+};
+
 struct TrackerOptions {
-  bool temporal = true;           // constant-velocity prediction; off: previous pose as prior
+  bool temporal = true;  // motion-filter prediction; off: previous pose as prior, no smoothing
+  // Gains of the temporal MotionFilter; 1 and 1 are the paper's constant velocity. The last
+  // change alone is mostly keypoint noise (about 2 degrees against a true 0.8 per frame on the
+  // validation sequences), so the velocity is smoothed: 0.05 scored best there of 0.05-1.
+  // Smoothing the pose itself (measurement gain < 1) only lagged: 1 stays.
+  double measurement_gain = 1.0;
+  double velocity_gain = 0.05;
   bool candidate_search = false;  // the released code's 27 translation candidates per frame
   bool fixed_reference = false;   // keep frame 0's keypoints as the reference (else consecutive)
   int init_rounds = 10;           // T of the initial refinement
+  // Points sampled in the search cube per frame; 0: as many as the model was trained with.
+  // Pooling averages over points, so more points lower the keypoints' sampling noise.
+  int num_points = 0;
   // Keypoints of the most confident anchor (the paper), or always of the cube's centre anchor
   // (the one training supervises most, since training priors are near the GT centre).
   bool centre_anchor = false;
@@ -73,8 +100,7 @@ class KeypointTracker {
   std::mt19937_64 rng_;
   Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
 
-  core::Pose pose_;             // last estimate
-  core::Pose velocity_;         // last inter-frame change (camera frame)
+  MotionFilter filter_;         // last estimate and velocity
   core::Pose reference_pose_;   // pose at which reference_ was observed
   Keypoints reference_;         // keypoints matched against the next frame's
   double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)

@@ -89,6 +89,24 @@ TEST_F(SequenceGenerationTest, ReaderGivesTheWrittenPosesAndInstances) {
     }
 }
 
+TEST_F(SequenceGenerationTest, ValSplitFilmsTheValidationInstances) {
+  // Tuning sequences show each category's val instances, never the benchmark's test ones.
+  SequenceSettings val = settings;
+  val.split = Split::kVal;
+  val.frames = 1;
+  render::Renderer renderer(val.intrinsics);
+  make_sequence(val, 0, (root / "val").string(), renderer);
+  const SequenceReader reader((root / "val").string());
+  const SequenceReader test((root / "b").string());
+  ASSERT_EQ(reader.instances().size(), 6u);
+  for (size_t j = 0; j < 6; ++j) {
+    const Category& c = categories()[j];
+    EXPECT_EQ(reader.instances()[j].name,
+              instance_name(source_instances(val.instances, c, Split::kVal)[0]));
+    EXPECT_NE(reader.instances()[j].name, test.instances()[j].name);
+  }
+}
+
 // Masked depth pixels of each instance, taken into its frame by the GT pose,
 // fall inside its box.
 TEST_F(SequenceGenerationTest, GtPosesMatchTheRenderedMasks) {

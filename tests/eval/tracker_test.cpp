@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
+#include <random>
 
 namespace sixpack::eval {
 namespace {
@@ -78,6 +79,65 @@ TEST(TrackerTest, KeypointResidualOfExactMotionIsZero) {
   Keypoints c = b;
   c.col(0).array() += 0.01;
   EXPECT_NEAR(keypoint_residual(a, c, motion), 0.01, 1e-12);
+}
+
+// A steady turn of 1 degree and 2 mm per frame, as a camera orbit gives.
+core::Pose steady_motion() { return core::Pose::from_euler({0.0, M_PI / 180, 0.0}, {0.002, 0, 0}); }
+
+TEST(MotionFilterTest, UnitGainsAreThePapersConstantVelocity) {
+  MotionFilter filter(1.0, 1.0);
+  filter.reset(object_pose());
+  const core::Pose first = steady_motion() * object_pose();
+  EXPECT_TRUE(filter.update(first).t.isApprox(first.t, 1e-12));
+  // The prediction applies the last change again.
+  const core::Pose expected = steady_motion() * first;
+  EXPECT_TRUE(filter.predict().R.isApprox(expected.R, 1e-12));
+  EXPECT_TRUE(filter.predict().t.isApprox(expected.t, 1e-12));
+}
+
+TEST(MotionFilterTest, ZeroVelocityGainPredictsThePreviousPose) {
+  MotionFilter filter(1.0, 0.0);
+  filter.reset(object_pose());
+  const core::Pose moved = steady_motion() * object_pose();
+  filter.update(moved);
+  EXPECT_TRUE(filter.predict().R.isApprox(moved.R, 1e-12));
+  EXPECT_TRUE(filter.predict().t.isApprox(moved.t, 1e-12));
+}
+
+TEST(MotionFilterTest, LocksOntoASteadyMotion) {
+  // Exact measurements of a steady turn: the smoothed filter's lag dies out.
+  MotionFilter filter(0.3, 0.1);
+  core::Pose truth = object_pose();
+  filter.reset(truth);
+  for (int i = 0; i < 300; ++i) {
+    truth = steady_motion() * truth;
+    filter.update(truth);
+  }
+  EXPECT_LT(core::rotation_angle(filter.pose().R, truth.R), 1e-4);
+  EXPECT_LT((filter.pose().t - truth.t).norm(), 1e-5);
+}
+
+TEST(MotionFilterTest, SmoothsMeasurementNoise) {
+  // Measurements off by random 3-degree turns about a steady motion. An alpha-beta filter leaves
+  // a noise variance of (2a^2 + 2b - 3ab) / (a (4 - 2a - b)) of the measurements' (0.29 for
+  // a = 0.3, b = 0.1), so its mean error should be about sqrt(0.29) = 0.54 of theirs.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 3.0 * M_PI / 180 / std::sqrt(3.0));
+  MotionFilter filter(0.3, 0.1);
+  core::Pose truth = object_pose();
+  filter.reset(truth);
+  double raw_error = 0, filtered_error = 0;
+  for (int i = 0; i < 300; ++i) {
+    truth = steady_motion() * truth;
+    const Eigen::Vector3d turn(noise(rng), noise(rng), noise(rng));
+    core::Pose measured = truth;
+    measured.R = Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix() * truth.R;
+    filter.update(measured);
+    if (i < 50) continue;  // past the start-up
+    raw_error += core::rotation_angle(measured.R, truth.R);
+    filtered_error += core::rotation_angle(filter.pose().R, truth.R);
+  }
+  EXPECT_NEAR(filtered_error / raw_error, 0.54, 0.08);
 }
 
 }  // namespace

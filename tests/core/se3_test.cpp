@@ -1,0 +1,38 @@
+// core::interpolate: the endpoints, and a point part way along the geodesic.
+#include "core/se3.h"
+
+#include <gtest/gtest.h>
+
+namespace sixpack::core {
+namespace {
+
+TEST(InterpolateTest, EndpointsAreTheTwoPoses) {
+  const Pose a = Pose::from_euler({0.3, -0.2, 0.1}, {0.1, 0.2, 0.8});
+  const Pose b = Pose::from_euler({-0.5, 0.4, 1.2}, {-0.1, 0.0, 1.1});
+  EXPECT_TRUE(interpolate(a, b, 0.0).R.isApprox(a.R, 1e-12));
+  EXPECT_TRUE(interpolate(a, b, 0.0).t.isApprox(a.t, 1e-12));
+  EXPECT_TRUE(interpolate(a, b, 1.0).R.isApprox(b.R, 1e-12));
+  EXPECT_TRUE(interpolate(a, b, 1.0).t.isApprox(b.t, 1e-12));
+}
+
+TEST(InterpolateTest, PartWayTurnsAboutTheSameAxis) {
+  // From identity to 90 degrees about z, a quarter of the way is 22.5 degrees about z; the
+  // translation is a quarter of the way along the segment.
+  const Pose a;
+  const Pose b = Pose::from_euler({0.0, 0.0, M_PI / 2}, {0.4, 0.0, -0.8});
+  const Pose q = interpolate(a, b, 0.25);
+  const Pose expected = Pose::from_euler({0.0, 0.0, M_PI / 8}, {0.1, 0.0, -0.2});
+  EXPECT_TRUE(q.R.isApprox(expected.R, 1e-12));
+  EXPECT_TRUE(q.t.isApprox(expected.t, 1e-12));
+  EXPECT_NEAR(rotation_angle(a.R, q.R) + rotation_angle(q.R, b.R), M_PI / 2, 1e-12);
+}
+
+TEST(InterpolateTest, IdenticalPosesStayPut) {
+  const Pose a = Pose::from_euler({0.3, -0.2, 0.1}, {0.1, 0.2, 0.8});
+  const Pose q = interpolate(a, a, 0.5);
+  EXPECT_TRUE(q.R.allFinite());
+  EXPECT_TRUE(q.R.isApprox(a.R, 1e-12));
+}
+
+}  // namespace
+}  // namespace sixpack::core
