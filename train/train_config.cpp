@@ -42,6 +42,9 @@ core::ConfigSchema make_schema() {
   s.add_int("model.rgb_features", 32, 1, 512, "per-pixel colour feature size");
   s.add_bool("model.recentred_pooling", false, "released code's re-centred pooling (ablation)");
   s.add_int("model.width_divisor", 1, 1, 64, "divides hidden widths (tests only)");
+  s.add_string("model.init", "", {},
+               "weights (.safetensors) a new run starts from, e.g. to train a model longer "
+               "(empty: random weights from seed)");
   // The released code weighs its anchor term by 4 but sums it over the N anchors in metres; the
   // paper's (1/N) mean in cube units is about N * scale / 4 ~ 12x smaller, so 50 restores the
   // released code's balance between attention and keypoints.

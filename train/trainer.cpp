@@ -290,6 +290,8 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
     state = load_checkpoint(latest_checkpoint(run_dir), config, net.parameters(),
                             [&](const auto& s) { optimizer.load_state(s, names); });
     truncate_metrics(run_dir + "/metrics.jsonl", state.step);
+  } else if (!config.get_string("model.init").empty()) {
+    load_weights(config.get_string("model.init"), net.parameters());  // fresh optimiser state
   }
 
   const int64_t total_steps = config.get_int("schedule.steps");

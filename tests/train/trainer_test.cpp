@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -149,6 +150,32 @@ TEST_F(TrainerTest, NonFiniteLossStopsWithDiagnosticCheckpoint) {
     EXPECT_NE(message.find("loss term '"), std::string::npos) << message;
   }
   EXPECT_TRUE(fs::exists(root + "/diverge/checkpoints/diagnostic_step_4.safetensors"));
+}
+
+TEST_F(TrainerTest, InitStartsFromTheGivenWeights) {
+  // With a zero learning rate the run ends where it started: at the weights it was given.
+  TrainOptions quiet;
+  quiet.quiet = true;
+  train(smoke(root, "first"), quiet);
+  const std::string given = latest_checkpoint(root + "/first");
+  train(smoke(root, "second", {"model.init=" + given, "optim.lr=0", "optim.schedule=constant"}),
+        quiet);
+  const core::SafetensorsFile a = core::load_safetensors(given);
+  const core::SafetensorsFile b = core::load_safetensors(latest_checkpoint(root + "/second"));
+  int compared = 0;
+  for (const auto& [name, tensor] : a.f32) {
+    if (name.rfind("model.", 0) != 0) continue;
+    const auto& other = b.f32.at(name);
+    ASSERT_EQ(tensor.numel(), other.numel()) << name;
+    EXPECT_TRUE(std::equal(tensor.data(), tensor.data() + tensor.numel(), other.data())) << name;
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+  // A missing file is an error naming it.
+  const std::string missing = root + "/none.safetensors";
+  const std::string message =
+      testing::error_of([&] { train(smoke(root, "third", {"model.init=" + missing}), quiet); });
+  EXPECT_NE(message.find(missing), std::string::npos) << message;
 }
 
 TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
