@@ -27,7 +27,8 @@ double train_step(const models::SixPackNet<float>& net, const core::TrainingPair
 TEST(Overfit, TotalLossFallsEightfoldIn300AdamSteps) {
   for (const auto& [symmetric, cube_units] :
        {std::pair{false, true}, {true, true}, {true, false}}) {
-    const LossConfig loss{.cube_units = cube_units};
+    LossConfig loss;
+    loss.cube_units = cube_units;
     const core::TrainingPair pair =
         testing::make_synthetic_pair({.points = 64, .grid = 3, .crop = 16, .symmetric = symmetric});
     models::NetConfig config;

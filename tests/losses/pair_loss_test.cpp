@@ -81,8 +81,9 @@ TEST(PairLosses, ConsistentKeypointsOnTheSurface) {
                      w.translation * value(t.translation));
     };
     EXPECT_NEAR(value(terms.total), total(terms, 1 / pair.frames[0].scale), 1e-12);
-    const LossTerms<double> metres =
-        pair_losses(predict(pair, {k, k}), pair, LossConfig{.cube_units = false});
+    LossConfig in_metres;
+    in_metres.cube_units = false;
+    const LossTerms<double> metres = pair_losses(predict(pair, {k, k}), pair, in_metres);
     EXPECT_NEAR(value(metres.total), total(metres, 1.0), 1e-12);
     EXPECT_GT(value(terms.total), value(metres.total));  // the cube is smaller than a metre
     EXPECT_NEAR(terms.validation,
