@@ -122,7 +122,8 @@ int run_render(const std::string& mesh_path, const std::string& pose_text,
 }
 
 int run_track(const std::string& weights, const std::string& sequence, int instance,
-              const std::string& init_pose, const std::string& out, bool no_temporal) {
+              const std::string& init_pose, const std::string& out,
+              const eval::TrackerOptions& options) {
   const eval::LoadedModel model = eval::load_model(weights);
   const data::SequenceReader reader(sequence);
   int index = -1;
@@ -130,8 +131,6 @@ int run_track(const std::string& weights, const std::string& sequence, int insta
     if (reader.instances()[i].instance_id == instance) index = static_cast<int>(i);
   }
   core::check(index >= 0, "{}: no instance {} in the sequence's meta files", sequence, instance);
-  eval::TrackerOptions options;
-  options.temporal = !no_temporal;
   eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), options, 1);
   const core::Pose start = init_pose.empty()
                                ? reader.annotations(0)[static_cast<size_t>(index)].pose
@@ -188,7 +187,22 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   track_cmd->add_option("--init-pose", init_pose,
                         "initial pose: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
   track_cmd->add_option("--out", out, "pose file (default: stdout)");
+  eval::TrackerOptions track_options;
   track_cmd->add_flag("--no-temporal", no_temporal, "previous pose as prior");
+  track_cmd
+      ->add_option("--points", track_options.num_points,
+                   "points sampled per frame (default 0: as the model was trained)")
+      ->check(CLI::Range(0, 100000));
+  track_cmd
+      ->add_option("--velocity-gain", track_options.velocity_gain,
+                   "motion filter's velocity gain (1: the paper's constant velocity)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  track_cmd
+      ->add_option("--keyframe-degrees", track_options.keyframe_degrees,
+                   "view change renewing the reference keypoints (0: every frame)")
+      ->check(CLI::Range(0.0, 360.0))
+      ->capture_default_str();
 
   auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
   render_cmd->add_option("--mesh", mesh, "OBJ/PLY/STL/OFF/glTF file")->required();
@@ -213,7 +227,10 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   try {
     if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
     if (*eval_cmd) return run_eval(config_path, overrides);
-    if (*track_cmd) return run_track(weights, sequence, instance, init_pose, out, no_temporal);
+    if (*track_cmd) {
+      track_options.temporal = !no_temporal;
+      return run_track(weights, sequence, instance, init_pose, out, track_options);
+    }
     if (*render_cmd) return run_render(mesh, pose, intrinsics, out);
     if (*make_cmd) return run_data_make(config_path, overrides, out, pairs);
     if (*seq_cmd) return run_data_sequences(config_path, overrides);

@@ -37,9 +37,10 @@ core::ConfigSchema make_schema() {
   s.add_int("robustness.seeds", 5, 0, 100, "extra runs of ours with other init-noise seeds");
   s.add_double("robustness.drop_fraction", 0.14, 0, 0.9, "dropped-frames run (0: off)");
   s.add_bool("tracker.candidate_search", false, "released code's 27 translation candidates");
-  s.add_bool("tracker.fixed_reference", false, "frame 0's keypoints as the reference");
   s.add_int("tracker.init_rounds", 10, 1, 100, "T of the initial refinement");
   const TrackerOptions tracker;
+  s.add_double("tracker.keyframe_degrees", tracker.keyframe_degrees, 0, 360,
+               "view change that renews the reference keypoints (0: every frame, 360: frame 0's)");
   s.add_int("tracker.num_points", tracker.num_points, 0, 100000,
             "points per frame for ours (0: the model's training setting)");
   s.add_double("tracker.measurement_gain", tracker.measurement_gain, 0.01, 1,

@@ -207,7 +207,7 @@ std::vector<RunSpec> run_specs(const core::Config& c,
                                const std::map<std::string, LoadedModel>& no_anchor) {
   TrackerOptions base;
   base.candidate_search = c.get_bool("tracker.candidate_search");
-  base.fixed_reference = c.get_bool("tracker.fixed_reference");
+  base.keyframe_degrees = c.get_double("tracker.keyframe_degrees");
   base.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
   base.measurement_gain = c.get_double("tracker.measurement_gain");
   base.velocity_gain = c.get_double("tracker.velocity_gain");

@@ -1,6 +1,9 @@
 #include "eval/tracker.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "autograd/variable.h"
 #include "core/kabsch.h"
@@ -26,6 +29,12 @@ const core::Pose& MotionFilter::update(const core::Pose& measured) {
   pose_ = core::interpolate(predict(), measured, alpha_);
   velocity_ = core::interpolate(velocity_, measured * previous.inverse(), beta_);
   return pose_;
+}
+
+double view_change_degrees(const core::Pose& a, const core::Pose& b) {
+  const double cosine = a.t.normalized().dot(b.t.normalized());
+  const double ray = std::acos(std::clamp(cosine, -1.0, 1.0));
+  return (core::rotation_angle(a.R, b.R) + ray) * 180.0 / std::numbers::pi;
 }
 
 KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
@@ -149,7 +158,7 @@ TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   const core::Pose& pose = filter_.update(measured);
   // The next motion is measured from these keypoints, which show the object at `measured`: the
   // chain of measurements stays whole, the filter only smooths what is reported and predicted.
-  if (!options_.fixed_reference) {
+  if (view_change_degrees(reference_pose_, measured) >= options_.keyframe_degrees) {
     reference_ = detection->keypoints;
     reference_pose_ = measured;
   }

@@ -45,8 +45,12 @@ struct TrackerOptions {
   double measurement_gain = 1.0;
   double velocity_gain = 0.05;
   bool candidate_search = false;  // the released code's 27 translation candidates per frame
-  bool fixed_reference = false;   // keep frame 0's keypoints as the reference (else consecutive)
-  int init_rounds = 10;           // T of the initial refinement
+  // The keypoints the next frame is matched against are renewed once the view has changed by
+  // more than this since they were seen: 0 renews every frame (the paper's consecutive frames),
+  // 360 never (the released code's frame-0 reference), in between a keyframe chain. On the
+  // validation sequences 10 raised IoU25 by 2-3 points over 0 and left 5°5cm as it was.
+  double keyframe_degrees = 10.0;
+  int init_rounds = 10;  // T of the initial refinement
   // Points sampled in the search cube per frame; 0: as many as the model was trained with.
   // Pooling averages over points, so more points lower the keypoints' sampling noise.
   int num_points = 0;
@@ -106,6 +110,10 @@ class KeypointTracker {
   double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)
   bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
 };
+
+// How much the camera's view of an object changed between two of its poses, degrees: the
+// object's turn plus the turn of the viewing ray to its centre.
+double view_change_degrees(const core::Pose& a, const core::Pose& b);
 
 // Mean distance between corresponding keypoints after applying `motion` to `from`.
 double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion);

@@ -81,6 +81,19 @@ TEST(TrackerTest, KeypointResidualOfExactMotionIsZero) {
   EXPECT_NEAR(keypoint_residual(a, c, motion), 0.01, 1e-12);
 }
 
+TEST(TrackerTest, ViewChangeAddsTheObjectsTurnAndTheRaysTurn) {
+  const core::Pose a = object_pose();  // 0.8 m straight ahead
+  core::Pose turned = a;
+  turned.R = core::Pose::from_euler({0.0, 10.0 * M_PI / 180, 0.0}, Eigen::Vector3d::Zero()).R;
+  EXPECT_NEAR(view_change_degrees(a, turned), 10.0, 1e-9);
+  core::Pose aside = a;
+  aside.t.x() = 0.8;  // the ray turns by 45 degrees
+  EXPECT_NEAR(view_change_degrees(a, aside), 45.0, 1e-9);
+  aside.R = turned.R;
+  EXPECT_NEAR(view_change_degrees(a, aside), 55.0, 1e-9);
+  EXPECT_NEAR(view_change_degrees(a, a), 0.0, 1e-9);
+}
+
 // A steady turn of 1 degree and 2 mm per frame, as a camera orbit gives.
 core::Pose steady_motion() { return core::Pose::from_euler({0.0, M_PI / 180, 0.0}, {0.002, 0, 0}); }
 
