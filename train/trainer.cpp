@@ -18,6 +18,7 @@
 #include "core/io.h"
 #include "core/progress.h"
 #include "core/svg_plot.h"
+#include "data/categories.h"
 #include "data/pair_queue.h"
 #include "losses/pair_loss.h"
 #include "models/sixpack_net.h"
@@ -203,7 +204,7 @@ ValidationScore validate(const Net& net, const std::vector<core::TrainingPair>& 
 class PairSource {
  public:
   PairSource(const core::Config& c, int64_t first, int64_t count)
-      : next_(first), frame_(frame_settings(c)) {
+      : next_(first), frame_(frame_settings(c)), category_(c.get_string("data.category")) {
     dir_ = c.get_string("data.dataset");
     if (!dir_.empty()) {
       reader_.emplace(dir_);
@@ -226,8 +227,14 @@ class PairSource {
   }
 
  private:
-  // A folder made with other frame settings would train silently on the wrong input.
+  // A folder of another category or made with other frame settings would train silently on the
+  // wrong input.
   core::TrainingPair checked(core::TrainingPair pair, int64_t index) const {
+    const std::string& shown = data::categories()[static_cast<size_t>(pair.category)].name;
+    core::check(shown == category_,
+                "{}: pair {} shows a {}, but the config trains data.category {}; make the "
+                "dataset with this config",
+                dir_, index, shown, category_);
     const int64_t grid = frame_.anchor_grid;
     for (const core::PreparedFrame& f : pair.frames) {
       core::check(f.anchors.size(0) == grid * grid * grid &&
@@ -243,6 +250,7 @@ class PairSource {
 
   int64_t next_;
   data::FrameSettings frame_;
+  std::string category_;
   std::string dir_;
   std::optional<data::PairQueue> queue_;
   std::optional<data::DatasetReader> reader_;

@@ -102,18 +102,29 @@ TEST_F(TrainerTest, DatasetFolderTrainsLikeLivePairs) {
   EXPECT_EQ(metrics(root + "/live"), metrics(root + "/disk"));
 }
 
-TEST_F(TrainerTest, DatasetMadeWithOtherFrameSettingsIsRefused) {
+// The error of training with `overrides` on a 2-pair folder made with the smoke config.
+std::string refusal(const std::string& root, const std::string& override) {
   const core::Config config = smoke(root, "unused");
   data::make_dataset(pair_config(config, "train"), static_cast<uint64_t>(config.get_int("seed")), 2,
                      1, root + "/pairs");
   TrainOptions quiet;
   quiet.quiet = true;
-  const auto run = smoke(root, "no_anchor",
+  const auto run = smoke(root, "refused",
                          {"schedule.steps=4", "schedule.checkpoint_every=4",
-                          "data.dataset=" + root + "/pairs", "frame.anchor_grid=1"});
-  const std::string message = testing::error_of([&] { train(run, quiet); });
+                          "data.dataset=" + root + "/pairs", override});
+  return testing::error_of([&] { train(run, quiet); });
+}
+
+TEST_F(TrainerTest, DatasetMadeWithOtherFrameSettingsIsRefused) {
+  const std::string message = refusal(root, "frame.anchor_grid=1");
   EXPECT_NE(message.find(root + "/pairs: pair 0 has 27 anchors"), std::string::npos) << message;
   EXPECT_NE(message.find("frame.anchor_grid"), std::string::npos) << message;
+}
+
+TEST_F(TrainerTest, DatasetOfAnotherCategoryIsRefused) {
+  const std::string message = refusal(root, "data.category=bowl");
+  EXPECT_NE(message.find(root + "/pairs: pair 0 shows a mug"), std::string::npos) << message;
+  EXPECT_NE(message.find("data.category bowl"), std::string::npos) << message;
 }
 
 TEST_F(TrainerTest, ResumeWithAnotherConfigIsRefused) {
