@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/io.h"
+#include "tests/testing/temp_dir.h"
 
 namespace {
 
@@ -30,19 +31,13 @@ Outcome run(const std::string& args) {
   return o;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public sixpack::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("sixpack_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
   std::string write(const std::string& name, const std::string& text) {
-    std::string path = (dir / name).string();
+    std::string path = this->path(name);
     sixpack::core::write_text_atomic(path, text);
     return path;
   }
-  fs::path dir;
 };
 
 TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {

@@ -8,21 +8,14 @@
 #include "core/io.h"
 #include "data/mesh_io.h"
 #include "data/shape_generator.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::data {
 namespace {
 
 namespace fs = std::filesystem;
 
-class MeshExport : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("sixpack_mesh_export_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  fs::path dir;
-};
+using MeshExport = testing::TempDirTest;
 
 // Every vertex of `loaded` matches a vertex of `original` in position, uv and normal.
 void expect_same_vertices(const core::Mesh& original, const core::Mesh& loaded) {

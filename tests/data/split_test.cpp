@@ -10,6 +10,7 @@
 #include "data/instance_split.h"
 #include "data/mesh_io.h"
 #include "data/shape_generator.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::data {
 namespace {
@@ -65,21 +66,12 @@ TEST(InstanceSplit, SplitNamesRoundTripAndUnknownIsAnError) {
               ::testing::ThrowsMessage<core::Error>(HasSubstr("validation")));
 }
 
-class Manifest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir = fs::temp_directory_path() / ("sixpack_split_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-  }
-  void TearDown() override { fs::remove_all(dir); }
-  std::string file(const std::string& name) const { return (dir / name).string(); }
-  fs::path dir;
-};
+using Manifest = testing::TempDirTest;
 
 TEST_F(Manifest, BuiltInstancesAreWrittenAndTheManifestRoundTrips) {
   const std::vector<Category> two = {category_by_name("camera"), category_by_name("laptop")};
   const InstanceManifest built =
-      build_instance_set(5, {.train = 2, .val = 1, .test = 1}, file("meshes"), two);
+      build_instance_set(5, {.train = 2, .val = 1, .test = 1}, path("meshes"), two);
   ASSERT_EQ(built.instances.size(), 8u);
   for (const auto& r : built.instances) {
     ASSERT_TRUE(fs::exists(r.mesh_path)) << r.mesh_path;
@@ -87,10 +79,10 @@ TEST_F(Manifest, BuiltInstancesAreWrittenAndTheManifestRoundTrips) {
         generate_instance(category_by_name(r.category), r.seed).bounds().sizes().cast<double>();
     EXPECT_TRUE(r.extents.isApprox(expected, 1e-6)) << r.extents.transpose();
   }
-  write_manifest(built, file("manifest.json"));
+  write_manifest(built, path("manifest.json"));
   // Paths are stored relative to the manifest, so the folder can move.
-  EXPECT_THAT(core::read_text(file("manifest.json")), HasSubstr("\"meshes/camera/camera_"));
-  const InstanceManifest read = read_manifest(file("manifest.json"));
+  EXPECT_THAT(core::read_text(path("manifest.json")), HasSubstr("\"meshes/camera/camera_"));
+  const InstanceManifest read = read_manifest(path("manifest.json"));
   EXPECT_EQ(read.master_seed, 5u);
   ASSERT_EQ(read.instances.size(), built.instances.size());
   for (size_t i = 0; i < read.instances.size(); ++i) {
@@ -105,10 +97,10 @@ TEST_F(Manifest, BuiltInstancesAreWrittenAndTheManifestRoundTrips) {
 
 TEST_F(Manifest, BadEntriesAreErrorsNamingFileAndEntry) {
   const auto expect_error = [&](const std::string& json, const std::string& detail) {
-    core::write_text_atomic(file("bad.json"), json);
-    EXPECT_THAT([&] { read_manifest(file("bad.json")); },
+    core::write_text_atomic(path("bad.json"), json);
+    EXPECT_THAT([&] { read_manifest(path("bad.json")); },
                 ::testing::ThrowsMessage<core::Error>(
-                    ::testing::AllOf(HasSubstr(file("bad.json")), HasSubstr(detail))))
+                    ::testing::AllOf(HasSubstr(path("bad.json")), HasSubstr(detail))))
         << json;
   };
   const std::string ok =

@@ -14,6 +14,7 @@
 #include "core/safetensors.h"
 #include "data/pair_queue.h"
 #include "tests/testing/error_of.h"
+#include "tests/testing/temp_dir.h"
 #include "train/checkpoint.h"
 #include "train/train_config.h"
 
@@ -43,13 +44,12 @@ std::vector<nlohmann::json> metrics(const std::string& run_dir) {
   return lines;
 }
 
-class TrainerTest : public ::testing::Test {
+class TrainerTest : public testing::TempDirTest {
  protected:
   void SetUp() override {
-    root = (fs::temp_directory_path() / ("sixpack_train_" + std::to_string(::getpid()))).string();
-    fs::remove_all(root);
+    TempDirTest::SetUp();
+    root = dir.string();
   }
-  void TearDown() override { fs::remove_all(root); }
   std::string root;
 };
 
