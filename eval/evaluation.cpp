@@ -286,6 +286,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
   }
   const std::vector<RunSpec> specs = run_specs(c, ours, no_anchor);
+  for (const RunSpec& spec : specs) {
+    if (spec.method == "ours") results.tracker = describe(spec.options);
+  }
   std::vector<MethodResult> methods(specs.size());
   for (size_t i = 0; i < specs.size(); ++i) methods[i].name = specs[i].method;
 

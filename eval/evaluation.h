@@ -31,6 +31,7 @@ struct EvalResults {
   std::vector<std::string> categories;       // evaluated, in NOCS order
   std::vector<SampleImage> samples;
   std::vector<std::string> notes;  // what was skipped and why
+  std::string tracker;             // the options "ours" ran with (eval::describe)
   int sequences = 0;
   double drop_fraction = 0;
 };

@@ -140,6 +140,7 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   std::string md = "# sixpack evaluation report\n\n" + context + "\n\n";
   md += fmt::format("{} held-out sequences; categories: {}.\n\n", r.sequences,
                     fmt::join(r.categories, ", "));
+  if (!r.tracker.empty()) md += "Tracker of \"ours\": " + r.tracker + ".\n\n";
   md +=
       "## Table I: tracking accuracy\n\nR_err / T_err are means over frames with IoU > 25 % (the "
       "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
@@ -161,11 +162,9 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
     md += "## Notes\n\n";
     for (const auto& n : r.notes) md += "- " + n + "\n";
   }
-  nlohmann::json j = {{"context", context},
-                      {"sequences", r.sequences},
-                      {"categories", r.categories},
-                      {"notes", r.notes},
-                      {"drop_fraction", r.drop_fraction}};
+  nlohmann::json j = {{"context", context},         {"sequences", r.sequences},
+                      {"categories", r.categories}, {"notes", r.notes},
+                      {"tracker", r.tracker},       {"drop_fraction", r.drop_fraction}};
   for (const auto& m : r.methods) j["methods"].push_back(method_json(m));
   for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m));
   for (const auto& m : r.dropped_frames)

@@ -1,5 +1,7 @@
 #include "eval/tracker.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,6 +31,16 @@ const core::Pose& MotionFilter::update(const core::Pose& measured) {
   pose_ = core::interpolate(predict(), measured, alpha_);
   velocity_ = core::interpolate(velocity_, measured * previous.inverse(), beta_);
   return pose_;
+}
+
+std::string describe(const TrackerOptions& o) {
+  return fmt::format(
+      "velocity gain {} (the paper's constant velocity: 1), measurement gain {}, reference "
+      "keypoints renewed after {}° of view change (0: every frame), {} points per frame, "
+      "T = {} refinement rounds{}",
+      o.velocity_gain, o.measurement_gain, o.keyframe_degrees,
+      o.num_points > 0 ? std::to_string(o.num_points) : "the model's", o.init_rounds,
+      o.candidate_search ? ", 27-candidate search" : "");
 }
 
 double view_change_degrees(const core::Pose& a, const core::Pose& b) {

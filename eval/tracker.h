@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <random>
+#include <string>
 
 #include "core/camera.h"
 #include "core/se3.h"
@@ -110,6 +111,9 @@ class KeypointTracker {
   double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)
   bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
 };
+
+// One line naming the options a report's "ours" ran with.
+std::string describe(const TrackerOptions& options);
 
 // How much the camera's view of an object changed between two of its poses, degrees: the
 // object's turn plus the turn of the viewing ray to its centre.

@@ -1,13 +1,13 @@
 // report.md for a method that has no model for some category: its cells there are "-", and its
-// overall is marked as covering fewer categories instead of reading as 0 %.
+// overall is marked as covering fewer categories instead of reading as 0 %; the tracker options
+// of "ours" are named.
 #include "eval/report.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
-
-#include <filesystem>
 
 #include "core/io.h"
+#include "eval/tracker.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::eval {
 namespace {
@@ -18,7 +18,9 @@ MetricAccumulator perfect_frames(int n) {
   return acc;
 }
 
-TEST(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
+using Report = testing::TempDirTest;
+
+TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   EvalResults r;
   r.categories = {"bowl", "mug"};
   r.methods.resize(2);
@@ -26,12 +28,14 @@ TEST(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   r.methods[0].by_category = {{"bowl", perfect_frames(3)}, {"mug", perfect_frames(3)}};
   r.methods[1].name = "mug only";
   r.methods[1].by_category = {{"mug", perfect_frames(3)}};
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("sixpack_report_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  TrackerOptions options;
+  options.velocity_gain = 1;
+  options.num_points = 1000;
+  r.tracker = describe(options);
   write_report(r, dir.string(), "test");
-  const std::string md = core::read_text((dir / "report.md").string());
-  std::filesystem::remove_all(dir);
+  const std::string md = core::read_text(path("report.md"));
+  EXPECT_NE(md.find("Tracker of \"ours\": velocity gain 1 (the paper's"), std::string::npos) << md;
+  EXPECT_NE(md.find("1000 points per frame"), std::string::npos) << md;
   EXPECT_NE(md.find("| bowl | 5°5cm (%) | 100.0 | - |"), std::string::npos) << md;
   EXPECT_NE(md.find("| mug | 5°5cm (%) | 100.0 | 100.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| **overall** | 5°5cm (%) | 100.0 | 100.0* |"), std::string::npos) << md;
