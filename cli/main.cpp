@@ -11,6 +11,7 @@
 #include "core/errors.h"
 #include "core/io.h"
 #include "core/progress.h"
+#include "data/categories.h"
 #include "data/mesh_io.h"
 #include "data/pair_queue.h"
 #include "data/sequence_reader.h"
@@ -131,7 +132,11 @@ int run_track(const std::string& weights, const std::string& sequence, int insta
     if (reader.instances()[i].instance_id == instance) index = static_cast<int>(i);
   }
   core::check(index >= 0, "{}: no instance {} in the sequence's meta files", sequence, instance);
-  eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), options, 1);
+  eval::TrackerOptions tracker_options = options;
+  tracker_options.symmetric =
+      data::category_by_id(reader.instances()[static_cast<size_t>(index)].category_id).symmetric;
+  eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), tracker_options,
+                                1);
   const core::Pose start = init_pose.empty()
                                ? reader.annotations(0)[static_cast<size_t>(index)].pose
                                : core::parse_pose(init_pose, "--init-pose");

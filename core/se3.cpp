@@ -64,6 +64,15 @@ Pose interpolate(const Pose& a, const Pose& b, double w) {
   return out;
 }
 
+Eigen::Matrix3d without_twist(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis) {
+  const Eigen::Quaterniond q(r);
+  const Eigen::Vector3d along = q.vec().dot(axis) * axis;
+  Eigen::Quaterniond twist(q.w(), along.x(), along.y(), along.z());
+  if (twist.norm() < 1e-12) return r;  // a half turn about an axis normal to `axis`
+  twist.normalize();
+  return (q * twist.conjugate()).toRotationMatrix();
+}
+
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();

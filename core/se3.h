@@ -26,6 +26,10 @@ double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 // The pose a fraction w of the way from a to b: rotation along the geodesic (slerp),
 // translation linearly; w = 0 gives a, w = 1 gives b.
 Pose interpolate(const Pose& a, const Pose& b, double w);
+// The rotation r without its turn about the unit `axis` (the swing of r's swing-twist
+// decomposition, r = swing * twist): what is left of a motion of a body symmetric about `axis`
+// once the turn that cannot be seen is dropped.
+Eigen::Matrix3d without_twist(const Eigen::Matrix3d& r, const Eigen::Vector3d& axis);
 // Projects any 3x3 matrix onto SO(3) (nearest rotation in the Frobenius norm).
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 

@@ -335,8 +335,10 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         if (spec.models == nullptr) {
           t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed);
         } else if (spec.models->count(category.name)) {
-          t.tracker = std::make_unique<SixPackMethod>(
-              spec.models->at(category.name), reader.intrinsics(), spec.options, track_seed);
+          TrackerOptions options = spec.options;
+          options.symmetric = category.symmetric;
+          t.tracker = std::make_unique<SixPackMethod>(spec.models->at(category.name),
+                                                      reader.intrinsics(), options, track_seed);
         } else {
           continue;
         }

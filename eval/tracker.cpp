@@ -25,11 +25,16 @@ void MotionFilter::reset(const core::Pose& pose) {
   velocity_ = core::Pose::identity();
 }
 
+core::Pose MotionFilter::predict() const {
+  return core::Pose{velocity_.R * pose_.R, pose_.t + velocity_.t};
+}
+
 const core::Pose& MotionFilter::update(const core::Pose& measured) {
   // x = x_pred + alpha r, v = v + beta r, with the residual r = measured - x_pred taken on SE(3).
-  const core::Pose previous = pose_;
+  const core::Pose change{measured.R * pose_.R.transpose(), measured.t - pose_.t};
   pose_ = core::interpolate(predict(), measured, alpha_);
-  velocity_ = core::interpolate(velocity_, measured * previous.inverse(), beta_);
+  velocity_ = core::interpolate(velocity_, change, beta_);
+  if (symmetric_) velocity_.R = core::without_twist(velocity_.R, pose_.R.col(1));
   return pose_;
 }
 
@@ -59,7 +64,7 @@ KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
       options_(options),
       rng_(seed),
       filter_(options.temporal ? options.measurement_gain : 1.0,
-              options.temporal ? options.velocity_gain : 0.0) {
+              options.temporal ? options.velocity_gain : 0.0, options.symmetric) {
   if (options.num_points > 0) settings_.num_points = options.num_points;
 }
 

@@ -19,26 +19,33 @@ namespace sixpack::eval {
 
 using Keypoints = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // [K, 3], camera metres
 
-// An alpha-beta filter on SE(3) poses (camera from object): it predicts with a smoothed
-// inter-frame motion and moves the prediction a fraction `alpha` of the way to each measurement;
-// `beta` is the fraction of each measured change's surprise taken into the velocity.
+// An alpha-beta filter on object poses (camera from object): it predicts with a smoothed
+// velocity and moves the prediction a fraction `alpha` of the way to each measurement; `beta` is
+// the fraction of each measured change's surprise taken into the velocity. The velocity is
+// object-centred: a turn about the object's centre and a shift of the centre, so smoothing one
+// does not move the other through the lever arm of a camera-frame motion. For a body symmetric
+// about its y axis the velocity drops the turn about that axis, which keypoints cannot see.
 // alpha = beta = 1 is the paper's constant-velocity model (the output is the measurement, the
 // velocity the last change); alpha = 1, beta = 0 keeps the previous pose as the prediction.
 class MotionFilter {
  public:
-  MotionFilter(double alpha, double beta) : alpha_(alpha), beta_(beta) {}
+  MotionFilter(double alpha, double beta, bool symmetric = false)
+      : alpha_(alpha), beta_(beta), symmetric_(symmetric) {}
   void reset(const core::Pose& pose);  // at rest at `pose`
-  core::Pose predict() const { return velocity_ * pose_; }
+  core::Pose predict() const;
   const core::Pose& update(const core::Pose& measured);  // the filtered pose
   const core::Pose& pose() const { return pose_; }
 
  private:
   double alpha_, beta_;
-  core::Pose pose_, velocity_;  // velocity: last smoothed inter-frame change (camera frame)
+  bool symmetric_;
+  core::Pose pose_;
+  core::Pose velocity_;  // R: turn per frame (camera axes, about the centre); t: centre shift
 };
 
 struct TrackerOptions {
-  bool temporal = true;  // motion-filter prediction; off: previous pose as prior, no smoothing
+  bool temporal = true;    // motion-filter prediction; off: previous pose as prior, no smoothing
+  bool symmetric = false;  // the object is symmetric about its y axis (bottle, bowl, can)
   // Gains of the temporal MotionFilter; 1 and 1 are the paper's constant velocity. The last
   // change alone is mostly keypoint noise (about 2 degrees against a true 0.8 per frame on the
   // validation sequences), so the velocity is smoothed: 0.05 scored best there of 0.05-1.

@@ -34,5 +34,17 @@ TEST(InterpolateTest, IdenticalPosesStayPut) {
   EXPECT_TRUE(q.R.isApprox(a.R, 1e-12));
 }
 
+TEST(WithoutTwistTest, DropsTheTurnAboutTheAxisOnly) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 2).normalized();
+  const Eigen::Matrix3d twist = Eigen::AngleAxisd(0.7, axis).toRotationMatrix();
+  // A turn about an axis normal to `axis` is all swing.
+  const Eigen::Matrix3d swing =
+      Eigen::AngleAxisd(0.4, axis.cross(Eigen::Vector3d::UnitX()).normalized()).toRotationMatrix();
+  EXPECT_TRUE(without_twist(twist, axis).isApprox(Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_TRUE(without_twist(swing, axis).isApprox(swing, 1e-12));
+  EXPECT_TRUE(without_twist(swing * twist, axis).isApprox(swing, 1e-12));
+  EXPECT_TRUE(without_twist(Eigen::Matrix3d::Identity(), axis).isIdentity(1e-12));
+}
+
 }  // namespace
 }  // namespace sixpack::core

@@ -94,40 +94,66 @@ TEST(TrackerTest, ViewChangeAddsTheObjectsTurnAndTheRaysTurn) {
   EXPECT_NEAR(view_change_degrees(a, a), 0.0, 1e-9);
 }
 
-// A steady turn of 1 degree and 2 mm per frame, as a camera orbit gives.
-core::Pose steady_motion() { return core::Pose::from_euler({0.0, M_PI / 180, 0.0}, {0.002, 0, 0}); }
+// A steady motion as a camera orbit gives: the object turns 1 degree about its centre (about the
+// camera's y axis) and its centre moves 2 mm along x, every frame.
+core::Pose steady_step(const core::Pose& p) {
+  const Eigen::Matrix3d turn =
+      core::Pose::from_euler({0.0, M_PI / 180, 0.0}, Eigen::Vector3d::Zero()).R;
+  return core::Pose{turn * p.R, p.t + Eigen::Vector3d(0.002, 0.0, 0.0)};
+}
+
+void expect_same_pose(const core::Pose& a, const core::Pose& b, double tolerance) {
+  EXPECT_LT(core::rotation_angle(a.R, b.R), tolerance);
+  EXPECT_LT((a.t - b.t).norm(), tolerance);
+}
 
 TEST(MotionFilterTest, UnitGainsAreThePapersConstantVelocity) {
   MotionFilter filter(1.0, 1.0);
   filter.reset(object_pose());
-  const core::Pose first = steady_motion() * object_pose();
-  EXPECT_TRUE(filter.update(first).t.isApprox(first.t, 1e-12));
-  // The prediction applies the last change again.
-  const core::Pose expected = steady_motion() * first;
-  EXPECT_TRUE(filter.predict().R.isApprox(expected.R, 1e-12));
-  EXPECT_TRUE(filter.predict().t.isApprox(expected.t, 1e-12));
+  const core::Pose first = steady_step(object_pose());
+  expect_same_pose(filter.update(first), first, 1e-12);
+  expect_same_pose(filter.predict(), steady_step(first), 1e-12);  // the last change again
 }
 
 TEST(MotionFilterTest, ZeroVelocityGainPredictsThePreviousPose) {
   MotionFilter filter(1.0, 0.0);
   filter.reset(object_pose());
-  const core::Pose moved = steady_motion() * object_pose();
+  const core::Pose moved = steady_step(object_pose());
   filter.update(moved);
-  EXPECT_TRUE(filter.predict().R.isApprox(moved.R, 1e-12));
-  EXPECT_TRUE(filter.predict().t.isApprox(moved.t, 1e-12));
+  expect_same_pose(filter.predict(), moved, 1e-12);
 }
 
 TEST(MotionFilterTest, LocksOntoASteadyMotion) {
-  // Exact measurements of a steady turn: the smoothed filter's lag dies out.
+  // Exact measurements of a steady motion: the smoothed filter's lag dies out.
   MotionFilter filter(0.3, 0.1);
   core::Pose truth = object_pose();
   filter.reset(truth);
-  for (int i = 0; i < 300; ++i) {
-    truth = steady_motion() * truth;
-    filter.update(truth);
-  }
-  EXPECT_LT(core::rotation_angle(filter.pose().R, truth.R), 1e-4);
-  EXPECT_LT((filter.pose().t - truth.t).norm(), 1e-5);
+  for (int i = 0; i < 300; ++i) filter.update(truth = steady_step(truth));
+  expect_same_pose(filter.pose(), truth, 1e-5);
+  expect_same_pose(filter.predict(), steady_step(truth), 1e-5);
+}
+
+TEST(MotionFilterTest, SymmetricVelocityHasNoTurnAboutTheAxis) {
+  // A can seen spinning about its own y axis while it moves: the spin, which its keypoints cannot
+  // show, stays out of the velocity; the shift and any other turn stay in.
+  MotionFilter filter(1.0, 1.0, true);
+  core::Pose can = object_pose();
+  can.R = core::Pose::from_euler({0.5, 0.0, 0.0}, Eigen::Vector3d::Zero()).R;  // y axis tilted
+  filter.reset(can);
+  core::Pose spun = can;
+  spun.R = can.R * core::Pose::from_euler({0.0, 0.3, 0.0}, Eigen::Vector3d::Zero()).R;
+  spun.t.x() += 0.01;
+  filter.update(spun);
+  const core::Pose predicted = filter.predict();
+  EXPECT_LT(core::rotation_angle(predicted.R, spun.R), 1e-9);
+  EXPECT_NEAR(predicted.t.x() - spun.t.x(), 0.01, 1e-12);
+  // A turn that tilts the axis (about camera x, normal to the can's axis) is kept whole.
+  MotionFilter tilting(1.0, 1.0, true);
+  tilting.reset(can);
+  core::Pose tilted = can;
+  tilted.R = core::Pose::from_euler({M_PI / 180, 0.0, 0.0}, Eigen::Vector3d::Zero()).R * can.R;
+  tilting.update(tilted);
+  EXPECT_NEAR(core::rotation_angle(tilting.predict().R, tilted.R), M_PI / 180, 1e-12);
 }
 
 TEST(MotionFilterTest, SmoothsMeasurementNoise) {
@@ -141,7 +167,7 @@ TEST(MotionFilterTest, SmoothsMeasurementNoise) {
   filter.reset(truth);
   double raw_error = 0, filtered_error = 0;
   for (int i = 0; i < 300; ++i) {
-    truth = steady_motion() * truth;
+    truth = steady_step(truth);
     const Eigen::Vector3d turn(noise(rng), noise(rng), noise(rng));
     core::Pose measured = truth;
     measured.R = Eigen::AngleAxisd(turn.norm(), turn.normalized()).toRotationMatrix() * truth.R;
