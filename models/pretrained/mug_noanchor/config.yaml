@@ -1,7 +1,7 @@
 seed: 1  # master seed: instances, pairs, weights, order
 run:
   name: "mug_noanchor"  # run directory name under run.root
-  root: "runs/final"  # folder holding run directories
+  root: "runs/long"  # folder holding run directories
 data:
   category: "mug"  # category trained
   instances:
@@ -10,7 +10,7 @@ data:
     test: 2  # held-out test instances (eval sequences)
   manifest: ""  # instance manifest JSON (e.g. ShapeNet OBJs); empty: procedural instances
   instance_seed: 1  # master seed of the procedural instances
-  dataset: ""  # pairs folder from `sixpack data make` (same config and seed); empty: render live
+  dataset: "datasets/pairs_mug_noanchor"  # pairs folder from `sixpack data make` (same config and seed); empty: render live
   workers: 1  # pair-rendering threads (0: render on the training thread)
   queue: 16  # pairs buffered ahead of the trainer
   image:
@@ -34,6 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
+  init: "models/pretrained/mug_noanchor/weights.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
@@ -46,9 +47,9 @@ loss:
   theta_scale: 0.01  # scale of rho's angle (symmetric classes)
 optim:
   name: "adam"  # optimiser
-  lr: 0.001  # learning rate
+  lr: 0.0005  # learning rate
   schedule: "cosine"  # learning rate over the run: constant, or a cosine from optim.lr to optim.lr_min
-  lr_min: 5e-05  # learning rate at the last step of a cosine schedule
+  lr_min: 2e-05  # learning rate at the last step of a cosine schedule
   momentum: 0.9  # SGD momentum
   weight_decay: 0.0  # L2 weight decay
   accumulate: 2  # pairs whose gradients make one step

@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "eval_pretrained"  # report directory name under run.root
-  root: "runs/final"  # folder holding run directories
+  root: "runs/final2"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -11,6 +11,7 @@ sequences:
   width: 640  # image width (NOCS camera scaled)
   height: 480  # image height
   seed: 275  # seed of the generated scenes
+  split: "test"  # instances to film: test (the benchmark) or val (tuning the tracker)
   max_frames: 0  # evaluate only the first N frames (0: all)
 models:
   bottle: "models/pretrained/bottle/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
@@ -39,8 +40,11 @@ robustness:
   drop_fraction: 0.14  # dropped-frames run (0: off)
 tracker:
   candidate_search: false  # released code's 27 translation candidates
-  fixed_reference: false  # frame 0's keypoints as the reference
   init_rounds: 10  # T of the initial refinement
+  keyframe_degrees: 10.0  # view change that renews the reference keypoints (0: every frame, 360: frame 0's)
+  num_points: 0  # points per frame for ours (0: the model's training setting)
+  measurement_gain: 1.0  # ours: fraction of the way from the prediction to the keypoint pose (1: paper)
+  velocity_gain: 0.05  # ours: fraction of each motion surprise taken into the velocity (1: paper)
 icp:
   max_correspondence: 0.015  # metres
   max_iterations: 50  # ICP iterations per frame
