@@ -38,9 +38,21 @@ void BM_SixPackTrack(benchmark::State& state) {
   core::tune_allocator();
   const Scene& s = scene();
   const models::SixPackNet<float> net(models::NetConfig{}, 1);
-  KeypointTracker tracker(net, data::FrameSettings{}, core::Intrinsics{}, TrackerOptions{}, 1);
-  tracker.init(s.frame.rgb, s.frame.depth, s.pose, s.extents);
-  for (auto _ : state) benchmark::DoNotOptimize(tracker.track(s.frame.rgb, s.frame.depth));
+  // Random keypoints would walk the cube off the object and later frames would skip the network
+  // as lost, so each timed frame follows an untimed start at the true pose (one refinement
+  // round: the pose stays there), and a lost frame is an error.
+  TrackerOptions options;
+  options.init_rounds = 1;
+  KeypointTracker tracker(net, data::FrameSettings{}, core::Intrinsics{}, options, 1);
+  for (auto _ : state) {
+    state.PauseTiming();
+    tracker.init(s.frame.rgb, s.frame.depth, s.pose, s.extents);
+    state.ResumeTiming();
+    if (tracker.track(s.frame.rgb, s.frame.depth).lost) {
+      state.SkipWithError("the object was lost: the frame did not run the network");
+      break;
+    }
+  }
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
