@@ -2,7 +2,6 @@
 
 #include "data/categories.h"
 #include "data/instance_split.h"
-#include "eval/tracker.h"
 
 namespace sixpack::eval {
 
@@ -71,6 +70,17 @@ data::SequenceSettings sequence_settings(const core::Config& c) {
       core::scaled_intrinsics(s.intrinsics, static_cast<int>(c.get_int("sequences.width")),
                               static_cast<int>(c.get_int("sequences.height")));
   return s;
+}
+
+TrackerOptions tracker_options(const core::Config& c) {
+  TrackerOptions o;
+  o.candidate_search = c.get_bool("tracker.candidate_search");
+  o.keyframe_degrees = c.get_double("tracker.keyframe_degrees");
+  o.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
+  o.measurement_gain = c.get_double("tracker.measurement_gain");
+  o.velocity_gain = c.get_double("tracker.velocity_gain");
+  o.num_points = static_cast<int>(c.get_int("tracker.num_points"));
+  return o;
 }
 
 }  // namespace sixpack::eval

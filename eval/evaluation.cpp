@@ -205,13 +205,7 @@ std::map<std::string, LoadedModel> load_models(const core::Config& c, const std:
 std::vector<RunSpec> run_specs(const core::Config& c,
                                const std::map<std::string, LoadedModel>& ours,
                                const std::map<std::string, LoadedModel>& no_anchor) {
-  TrackerOptions base;
-  base.candidate_search = c.get_bool("tracker.candidate_search");
-  base.keyframe_degrees = c.get_double("tracker.keyframe_degrees");
-  base.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
-  base.measurement_gain = c.get_double("tracker.measurement_gain");
-  base.velocity_gain = c.get_double("tracker.velocity_gain");
-  base.num_points = static_cast<int>(c.get_int("tracker.num_points"));
+  const TrackerOptions base = tracker_options(c);
   const auto seed = static_cast<uint64_t>(c.get_int("seed"));
   std::vector<RunSpec> specs;
   if (c.get_bool("methods.icp")) specs.push_back({"ICP", Group::kMain, nullptr, base, seed});
@@ -286,9 +280,7 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
   }
   const std::vector<RunSpec> specs = run_specs(c, ours, no_anchor);
-  for (const RunSpec& spec : specs) {
-    if (spec.method == "ours") results.tracker = describe(spec.options);
-  }
+  if (c.get_bool("methods.ours")) results.tracker = describe(tracker_options(c));
   std::vector<MethodResult> methods(specs.size());
   for (size_t i = 0; i < specs.size(); ++i) methods[i].name = specs[i].method;
 
