@@ -208,6 +208,8 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
                    "view change renewing the reference keypoints (0: every frame)")
       ->check(CLI::Range(0.0, 360.0))
       ->capture_default_str();
+  track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
+                      "systematic point sampling per frame (--random-points: simple random)");
 
   auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
   render_cmd->add_option("--mesh", mesh, "OBJ/PLY/STL/OFF/glTF file")->required();

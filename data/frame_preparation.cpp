@@ -78,13 +78,24 @@ std::vector<int32_t> pixels_in_cube(const cv::Mat& depth, const core::Intrinsics
 }
 
 // M of the n observed pixels: without replacement when n >= M (a partial Fisher-Yates shuffle
-// of `pixels` in place), else all of them plus uniform draws to fill up.
-std::vector<int32_t> sample_pixels(std::vector<int32_t>& pixels, int m, std::mt19937_64& rng) {
+// of `pixels` in place, or systematic: pixel floor((i + u) n / M) for one u ~ U[0, 1)), else all
+// of them plus uniform draws to fill up.
+std::vector<int32_t> sample_pixels(std::vector<int32_t>& pixels, int m, bool stratified,
+                                   std::mt19937_64& rng) {
   const int n = static_cast<int>(pixels.size());
   const int distinct = std::min(n, m);
-  for (int i = 0; i < distinct; ++i)
+  std::vector<int32_t> chosen(static_cast<size_t>(distinct));
+  if (stratified && n >= m) {
+    const double start = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+    for (int i = 0; i < m; ++i) {
+      chosen[i] = pixels[static_cast<size_t>((i + start) * n / m)];
+    }
+    return chosen;
+  }
+  for (int i = 0; i < distinct; ++i) {
     std::swap(pixels[i], pixels[std::uniform_int_distribution<int>(i, n - 1)(rng)]);
-  std::vector<int32_t> chosen(pixels.begin(), pixels.begin() + distinct);
+    chosen[i] = pixels[i];
+  }
   std::uniform_int_distribution<int> any(0, n - 1);
   while (static_cast<int>(chosen.size()) < m) chosen.push_back(pixels[any(rng)]);
   return chosen;
@@ -184,7 +195,7 @@ std::optional<core::PreparedFrame> prepare_frame(const cv::Mat& rgb, const cv::M
   std::normal_distribution<double> noise(0.0, settings.point_noise / scale);
   // Pixel u of the crop lands at (u - u0 + 0.5) * S / width - 0.5 in the resized crop.
   const double su = double(s) / crop->width(), sv = double(s) / crop->height();
-  const std::vector<int32_t> chosen = sample_pixels(observed, m, rng);
+  const std::vector<int32_t> chosen = sample_pixels(observed, m, settings.stratified, rng);
   float* points = frame.points.data();
   for (int i = 0; i < m; ++i) {
     const int u = chosen[i] % intrinsics.width, v = chosen[i] / intrinsics.width;

@@ -21,6 +21,11 @@ struct FrameSettings {
   int crop_size = 64;        // S: the RGB crop is resized to S x S
   double cube_factor = 1.3;  // cube side = cube_factor * the box's longest side
   double point_noise = 0.0;  // Gaussian noise on the points, metres (std), for training
+  // Systematic instead of simple random sampling of the M pixels: every (n/M)-th observed pixel
+  // in raster order from a random start. Each pixel is as likely to be chosen as under random
+  // sampling, but the points spread evenly over the object, so what the network pools over
+  // varies less from one sample (or frame) to the next.
+  bool stratified = false;
 };
 
 // ImageNet statistics applied to the [0, 1] RGB crop.

@@ -40,6 +40,8 @@ core::ConfigSchema make_schema() {
   const TrackerOptions tracker;
   s.add_double("tracker.keyframe_degrees", tracker.keyframe_degrees, 0, 360,
                "view change that renews the reference keypoints (0: every frame, 360: frame 0's)");
+  s.add_bool("tracker.stratified", tracker.stratified,
+             "systematic instead of random point sampling per frame, for ours");
   s.add_int("tracker.num_points", tracker.num_points, 0, 100000,
             "points per frame for ours (0: the model's training setting)");
   s.add_double("tracker.measurement_gain", tracker.measurement_gain, 0.01, 1,
@@ -80,6 +82,7 @@ TrackerOptions tracker_options(const core::Config& c) {
   o.measurement_gain = c.get_double("tracker.measurement_gain");
   o.velocity_gain = c.get_double("tracker.velocity_gain");
   o.num_points = static_cast<int>(c.get_int("tracker.num_points"));
+  o.stratified = c.get_bool("tracker.stratified");
   return o;
 }
 

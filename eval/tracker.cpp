@@ -20,6 +20,11 @@ double keypoint_residual(const Keypoints& from, const Keypoints& to, const core:
   return from.rows() > 0 ? total / static_cast<double>(from.rows()) : 0.0;
 }
 
+Keypoints object_keypoints(const Keypoints& camera, const core::Pose& pose) {
+  // x_o = R^T (x_c - t), row-wise: [K, 3] * R.
+  return (camera.rowwise() - pose.t.transpose()) * pose.R;
+}
+
 void MotionFilter::reset(const core::Pose& pose) {
   pose_ = pose;
   velocity_ = core::Pose::identity();
@@ -41,10 +46,11 @@ const core::Pose& MotionFilter::update(const core::Pose& measured) {
 std::string describe(const TrackerOptions& o) {
   return fmt::format(
       "velocity gain {} (the paper's constant velocity: 1), measurement gain {}, reference "
-      "keypoints renewed after {}° of view change (0: every frame), {} points per frame, "
-      "T = {} refinement rounds{}",
+      "keypoints renewed after {}° of view change (0: every frame), {} points per frame ({} "
+      "sampling), T = {} refinement rounds{}",
       o.velocity_gain, o.measurement_gain, o.keyframe_degrees,
-      o.num_points > 0 ? std::to_string(o.num_points) : "the model's", o.init_rounds,
+      o.num_points > 0 ? std::to_string(o.num_points) : "the model's",
+      o.stratified ? "systematic" : "random", o.init_rounds,
       o.candidate_search ? ", 27-candidate search" : "");
 }
 
@@ -66,6 +72,7 @@ KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
       filter_(options.temporal ? options.measurement_gain : 1.0,
               options.temporal ? options.velocity_gain : 0.0, options.symmetric) {
   if (options.num_points > 0) settings_.num_points = options.num_points;
+  settings_.stratified = options.stratified;
 }
 
 std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat& rgb,
@@ -93,8 +100,8 @@ std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(
         candidate.t += search_step_ * Eigen::Vector3d(dx, dy, dz);
         auto detection = detect(rgb, depth, candidate, false);
         if (!detection) continue;
-        const core::Pose motion = core::kabsch(reference_, detection->keypoints);
-        const double residual = keypoint_residual(reference_, detection->keypoints, motion);
+        const core::Pose pose = core::kabsch(reference_, detection->keypoints);
+        const double residual = keypoint_residual(reference_, detection->keypoints, pose);
         if (residual < best_residual) {
           best_residual = residual;
           best = std::move(detection);
@@ -119,8 +126,8 @@ TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
   // closest to the centroid it produced (the most self-consistent one).
   core::Pose prior = start;
   core::Pose best = start;
+  Keypoints best_keypoints;
   double best_gap = std::numeric_limits<double>::infinity();
-  need_reference_ = true;
   for (int round = 0; round < options_.init_rounds; ++round) {
     const auto detection = detect(rgb, depth, prior, first_frame && round == 0);
     if (!detection) break;
@@ -129,15 +136,20 @@ TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
     if (gap < best_gap) {
       best_gap = gap;
       best = prior;
-      reference_ = detection->keypoints;
-      need_reference_ = false;
+      best_keypoints = detection->keypoints;
     }
     prior.t = centroid;
   }
+  need_reference_ = best_keypoints.rows() == 0;
   if (need_reference_) return TrackResult{filter_.pose(), true, Keypoints()};
   filter_.reset(best);
-  reference_pose_ = best;
-  return TrackResult{best, false, reference_};
+  renew_reference(best_keypoints, best);
+  return TrackResult{best, false, best_keypoints};
+}
+
+void KeypointTracker::renew_reference(const Keypoints& keypoints, const core::Pose& pose) {
+  reference_ = object_keypoints(keypoints, pose);
+  reference_pose_ = pose;
 }
 
 bool KeypointTracker::implausible(const core::Pose& from, const core::Pose& to) const {
@@ -163,21 +175,19 @@ TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   if (!detection) return extrapolate(predicted);
   // Seen again after a lost stretch: re-centre on the object as at the first frame.
   if (need_reference_) return acquire(rgb, depth, predicted, false);
-  // Keypoints move with the object: current = motion * reference (camera frame).
-  const core::Pose measured = core::kabsch(reference_, detection->keypoints) * reference_pose_;
+  // Keypoints move with the object: current = pose * reference (object frame).
+  const core::Pose measured = core::kabsch(reference_, detection->keypoints);
   if (!measured.R.allFinite() || !measured.t.allFinite()) return extrapolate(predicted);
   if (implausible(filter_.pose(), measured)) {
     filter_.reset(predicted);
-    reference_ = detection->keypoints;
-    reference_pose_ = predicted;
+    renew_reference(detection->keypoints, predicted);
     return TrackResult{predicted, false, detection->keypoints};
   }
   const core::Pose& pose = filter_.update(measured);
-  // The next motion is measured from these keypoints, which show the object at `measured`: the
-  // chain of measurements stays whole, the filter only smooths what is reported and predicted.
+  // The next pose is measured against keypoints that show the object at `measured`: the chain
+  // of measurements stays whole, the filter only smooths what is reported and predicted.
   if (view_change_degrees(reference_pose_, measured) >= options_.keyframe_degrees) {
-    reference_ = detection->keypoints;
-    reference_pose_ = measured;
+    renew_reference(detection->keypoints, measured);
   }
   return TrackResult{pose, false, detection->keypoints};
 }

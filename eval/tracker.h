@@ -62,6 +62,7 @@ struct TrackerOptions {
   // Points sampled in the search cube per frame; 0: as many as the model was trained with.
   // Pooling averages over points, so more points lower the keypoints' sampling noise.
   int num_points = 0;
+  bool stratified = false;  // systematic point sampling (data::FrameSettings::stratified)
   // Keypoints of the most confident anchor (the paper), or always of the cube's centre anchor
   // (the one training supervises most, since training priors are near the GT centre).
   bool centre_anchor = false;
@@ -103,6 +104,8 @@ class KeypointTracker {
   TrackResult acquire(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& start,
                       bool first_frame);
   TrackResult extrapolate(const core::Pose& predicted);
+  // The reference becomes these camera keypoints, seen at `pose`, in the object's frame.
+  void renew_reference(const Keypoints& keypoints, const core::Pose& pose);
   bool implausible(const core::Pose& from, const core::Pose& to) const;
 
   const models::SixPackNet<float>& net_;
@@ -113,8 +116,8 @@ class KeypointTracker {
   Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
 
   MotionFilter filter_;         // last estimate and velocity
-  core::Pose reference_pose_;   // pose at which reference_ was observed
-  Keypoints reference_;         // keypoints matched against the next frame's
+  core::Pose reference_pose_;   // pose at the last renewal of reference_
+  Keypoints reference_;         // object-frame keypoints matched against the next frame's
   double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)
   bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
 };
@@ -125,6 +128,9 @@ std::string describe(const TrackerOptions& options);
 // How much the camera's view of an object changed between two of its poses, degrees: the
 // object's turn plus the turn of the viewing ray to its centre.
 double view_change_degrees(const core::Pose& a, const core::Pose& b);
+
+// Object-frame keypoints of camera keypoints seen at `pose` (camera from object).
+Keypoints object_keypoints(const Keypoints& camera, const core::Pose& pose);
 
 // Mean distance between corresponding keypoints after applying `motion` to `from`.
 double keypoint_residual(const Keypoints& from, const Keypoints& to, const core::Pose& motion);

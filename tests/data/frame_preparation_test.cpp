@@ -153,6 +153,43 @@ TEST_F(SphereFixture, PointNoiseHasTheRequestedSpread) {
   EXPECT_NEAR(mean, 0.0, 0.0005);
 }
 
+// Mean and spread (RMS distance to the mean) of the sampled points' centroid over 200 frames.
+std::pair<Eigen::Vector3d, double> centroid_statistics(const SphereFixture& f,
+                                                       const FrameSettings& settings) {
+  const cv::Mat rgb = coordinate_image(f.k), depth = sphere_depth(f.k, f.centre, f.radius);
+  std::vector<Eigen::Vector3d> centroids;
+  std::mt19937_64 rng(11);
+  for (int i = 0; i < 200; ++i) {
+    const auto frame = prepare_frame(rgb, depth, f.k, f.prior, f.extents, settings, rng);
+    centroids.push_back(frame->points.matrix().colwise().mean().transpose().cast<double>());
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& c : centroids) mean += c / 200.0;
+  double spread = 0;
+  for (const auto& c : centroids) spread += (c - mean).squaredNorm() / 200.0;
+  return {mean, std::sqrt(spread)};
+}
+
+TEST_F(SphereFixture, StratifiedSamplingIsUnbiasedAndSteadier) {
+  // Both samplings pick every pixel with probability M / n, so the centroids agree on average;
+  // systematic sampling spreads the points evenly, so its centroid varies several times less.
+  const auto [random_mean, random_spread] = centroid_statistics(*this, settings);
+  FrameSettings stratified = settings;
+  stratified.stratified = true;
+  const auto [stratified_mean, stratified_spread] = centroid_statistics(*this, stratified);
+  EXPECT_LT((stratified_mean - random_mean).norm(), 3 * random_spread / std::sqrt(200.0));
+  EXPECT_LT(stratified_spread, 0.3 * random_spread);
+  const auto frame = prepare_frame(coordinate_image(k), sphere_depth(k, centre, radius), k, prior,
+                                   extents, stratified, rng);
+  ASSERT_TRUE(frame.has_value());
+  std::set<std::tuple<float, float, float>> distinct;
+  for (int i = 0; i < 500; ++i) {
+    const auto p = frame->points.matrix().row(i);
+    distinct.insert({p.x(), p.y(), p.z()});
+  }
+  EXPECT_EQ(distinct.size(), 500u);  // without replacement
+}
+
 TEST_F(SphereFixture, SameSeedSameFrame) {
   const cv::Mat rgb = coordinate_image(k), depth = sphere_depth(k, centre, radius);
   settings.point_noise = 0.003;

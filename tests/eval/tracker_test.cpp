@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <random>
 
+#include "core/kabsch.h"
+
 namespace sixpack::eval {
 namespace {
 
@@ -79,6 +81,31 @@ TEST(TrackerTest, KeypointResidualOfExactMotionIsZero) {
   Keypoints c = b;
   c.col(0).array() += 0.01;
   EXPECT_NEAR(keypoint_residual(a, c, motion), 0.01, 1e-12);
+}
+
+TEST(TrackerTest, ObjectFrameReferenceGivesTheCameraChainsPose) {
+  // Matching against object-frame keypoints gives the pose the camera-frame chain gives:
+  // kabsch(object_keypoints(A, P), B) = kabsch(A, B) * P, even for keypoints with noise.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  const core::Pose seen_at = core::Pose::from_euler({0.3, -0.1, 0.2}, {0.05, -0.02, 0.7});
+  const core::Pose motion = core::Pose::from_euler({0.02, 0.05, -0.01}, {0.004, 0.0, -0.003});
+  Keypoints reference = Keypoints::Random(8, 3) * 0.05;
+  reference.rowwise() += seen_at.t.transpose();
+  Keypoints current(8, 3);
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d x = motion.apply(reference.row(i).transpose());
+    current.row(i) = (x + Eigen::Vector3d(noise(rng), noise(rng), noise(rng))).transpose();
+  }
+  const Keypoints in_object = object_keypoints(reference, seen_at);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_TRUE(
+        seen_at.apply(in_object.row(i).transpose()).isApprox(reference.row(i).transpose(), 1e-12));
+  }
+  const core::Pose chained = core::kabsch(reference, current) * seen_at;
+  const core::Pose direct = core::kabsch(in_object, current);
+  EXPECT_LT(core::rotation_angle(chained.R, direct.R), 1e-9);
+  EXPECT_LT((chained.t - direct.t).norm(), 1e-9);
 }
 
 TEST(TrackerTest, ViewChangeAddsTheObjectsTurnAndTheRaysTurn) {
