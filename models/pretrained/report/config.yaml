@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "eval_pretrained"  # report directory name under run.root
-  root: "runs/final2"  # folder holding run directories
+  root: "runs/bench"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -42,6 +42,7 @@ tracker:
   candidate_search: false  # released code's 27 translation candidates
   init_rounds: 10  # T of the initial refinement
   keyframe_degrees: 10.0  # view change that renews the reference keypoints (0: every frame, 360: frame 0's)
+  stratified: true  # systematic instead of random point sampling per frame, for ours
   num_points: 0  # points per frame for ours (0: the model's training setting)
   measurement_gain: 1.0  # ours: fraction of the way from the prediction to the keypoint pose (1: paper)
   velocity_gain: 0.05  # ours: fraction of each motion surprise taken into the velocity (1: paper)
