@@ -161,7 +161,7 @@ std::pair<Eigen::Vector3d, double> centroid_statistics(const SphereFixture& f,
   std::mt19937_64 rng(11);
   for (int i = 0; i < 200; ++i) {
     const auto frame = prepare_frame(rgb, depth, f.k, f.prior, f.extents, settings, rng);
-    centroids.push_back(frame->points.matrix().colwise().mean().transpose().cast<double>());
+    centroids.push_back(frame.value().points.matrix().colwise().mean().transpose().cast<double>());
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& c : centroids) mean += c / 200.0;
