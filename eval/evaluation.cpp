@@ -383,6 +383,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     for (auto& t : tracks) {
       MethodResult& m = methods[t.run];
       m.by_category[t.category].merge(t.metrics);
+      m.tracks.push_back({static_cast<int>(s) + 1, reader.instances()[t.instance].instance_id,
+                          t.category, t.metrics.summary()});
       m.seconds += t.seconds;
       m.frames += t.frames;
     }

@@ -11,9 +11,19 @@
 
 namespace sixpack::eval {
 
+// One tracked instance of one scene: where a category's score comes from (a track that ran
+// away shows here as one bad row among good ones).
+struct TrackSummary {
+  int scene = 0;  // 1-based, in the order the sequences are evaluated
+  int instance_id = 0;
+  std::string category;
+  Summary summary;
+};
+
 struct MethodResult {
   std::string name;  // "ICP", "no-anchor", "ours w/o temporal", "ours"
   std::map<std::string, MetricAccumulator> by_category;
+  std::vector<TrackSummary> tracks;
   int64_t frames = 0;
   double seconds = 0;  // time inside init/track (frame preparation + network + pose)
   double frames_per_second() const { return seconds > 0 ? frames / seconds : 0.0; }

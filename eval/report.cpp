@@ -79,6 +79,14 @@ nlohmann::json method_json(const MethodResult& m) {
                       {"overall", m.overall().summary().to_json()}};
   for (const auto& [category, acc] : m.by_category)
     j["categories"][category] = acc.summary().to_json();
+  for (const auto& t : m.tracks) {
+    nlohmann::json track = t.summary.to_json();
+    track.erase("stability_5deg5cm");  // the category's curve has it; per track it is noise
+    track["scene"] = t.scene;
+    track["instance_id"] = t.instance_id;
+    track["category"] = t.category;
+    j["tracks"].push_back(std::move(track));
+  }
   return j;
 }
 

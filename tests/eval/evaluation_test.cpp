@@ -54,6 +54,11 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
     const Summary summary = m.overall().summary();
     EXPECT_EQ(summary.frames, 6) << m.name;  // one mug, 6 frames
     EXPECT_LT(summary.lost, summary.frames) << m.name;
+    ASSERT_EQ(m.tracks.size(), 1u) << m.name;  // the one mug of the one scene
+    EXPECT_EQ(m.tracks[0].scene, 1);
+    EXPECT_EQ(m.tracks[0].category, "mug");
+    EXPECT_EQ(m.tracks[0].summary.percent_5deg_5cm, summary.percent_5deg_5cm) << m.name;
+    EXPECT_EQ(m.tracks[0].summary.lost, summary.lost) << m.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"ICP", "no-anchor", "ours w/o temporal",
                                              "ours, centre anchor", "ours"}));

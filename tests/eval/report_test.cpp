@@ -1,9 +1,11 @@
 // report.md for a method that has no model for some category: its cells there are "-", and its
 // overall is marked as covering fewer categories instead of reading as 0 %; the tracker options
-// of "ours" are named.
+// of "ours" are named; report.json lists each track's scores.
 #include "eval/report.h"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include "core/io.h"
 #include "eval/tracker.h"
@@ -28,6 +30,7 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   r.methods[0].by_category = {{"bowl", perfect_frames(3)}, {"mug", perfect_frames(3)}};
   r.methods[1].name = "mug only";
   r.methods[1].by_category = {{"mug", perfect_frames(3)}};
+  r.methods[1].tracks = {{2, 7, "mug", perfect_frames(3).summary()}};
   TrackerOptions options;
   options.velocity_gain = 1;
   options.num_points = 1000;
@@ -42,6 +45,13 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   EXPECT_NE(md.find("| **overall** | 5°5cm (%) | 100.0 | 100.0* |"), std::string::npos) << md;
   EXPECT_NE(md.find("\\* over the categories this method has a model for only."),
             std::string::npos);
+  const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
+  const auto& track = json.at("methods").at(1).at("tracks").at(0);
+  EXPECT_EQ(track["scene"], 2);
+  EXPECT_EQ(track["instance_id"], 7);
+  EXPECT_EQ(track["category"], "mug");
+  EXPECT_EQ(track["5deg5cm"], 100.0);
+  EXPECT_FALSE(track.contains("stability_5deg5cm"));
 }
 
 }  // namespace
