@@ -120,31 +120,41 @@ TrackResult KeypointTracker::init(const cv::Mat& rgb, const cv::Mat& depth,
   return acquire(rgb, depth, initial, true);
 }
 
-TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
-                                     const core::Pose& start, bool first_frame) {
-  // Refinement: move the pose to the keypoint centroid T times; keep the round whose pose lay
-  // closest to the centroid it produced (the most self-consistent one).
+Refinement refine_to_centroid(const core::Pose& start, int rounds,
+                              const KeypointSource& keypoints_at) {
+  // Keep the round whose pose lay closest to the centroid it produced (the most self-consistent
+  // one).
   core::Pose prior = start;
-  core::Pose best = start;
-  Keypoints best_keypoints;
+  Refinement best{start, Keypoints()};
   double best_gap = std::numeric_limits<double>::infinity();
-  for (int round = 0; round < options_.init_rounds; ++round) {
-    const auto detection = detect(rgb, depth, prior, first_frame && round == 0);
-    if (!detection) break;
-    const Eigen::Vector3d centroid = detection->keypoints.colwise().mean().transpose();
+  for (int round = 0; round < rounds; ++round) {
+    auto keypoints = keypoints_at(prior, round);
+    if (!keypoints) break;
+    const Eigen::Vector3d centroid = keypoints->colwise().mean().transpose();
     const double gap = (centroid - prior.t).norm();
     if (gap < best_gap) {
       best_gap = gap;
-      best = prior;
-      best_keypoints = detection->keypoints;
+      best = Refinement{prior, std::move(*keypoints)};
     }
     prior.t = centroid;
   }
-  need_reference_ = best_keypoints.rows() == 0;
+  return best;
+}
+
+TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
+                                     const core::Pose& start, bool first_frame) {
+  const Refinement refined =
+      refine_to_centroid(start, options_.init_rounds,
+                         [&](const core::Pose& prior, int round) -> std::optional<Keypoints> {
+                           auto detection = detect(rgb, depth, prior, first_frame && round == 0);
+                           if (!detection) return std::nullopt;
+                           return std::move(detection->keypoints);
+                         });
+  need_reference_ = refined.keypoints.rows() == 0;
   if (need_reference_) return TrackResult{filter_.pose(), true, Keypoints()};
-  filter_.reset(best);
-  renew_reference(best_keypoints, best);
-  return TrackResult{best, false, best_keypoints};
+  filter_.reset(refined.pose);
+  renew_reference(refined.keypoints, refined.pose);
+  return TrackResult{refined.pose, false, refined.keypoints};
 }
 
 void KeypointTracker::renew_reference(const Keypoints& keypoints, const core::Pose& pose) {

@@ -5,6 +5,7 @@
 // keypoints by Kabsch. Also usable as a library: init(frame, pose, extents) / track(frame).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <random>
@@ -102,7 +103,7 @@ class KeypointTracker {
   // Best of 27 translation candidates around `prior` by Kabsch residual to the reference.
   std::optional<Detection> detect_with_search(const cv::Mat& rgb, const cv::Mat& depth,
                                               const core::Pose& prior);
-  // The initial refinement (T rounds to the keypoint centroid) from `start`; sets the reference.
+  // refine_to_centroid from `start` with this frame's keypoints; sets the reference.
   TrackResult acquire(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& start,
                       bool first_frame);
   TrackResult extrapolate(const core::Pose& predicted);
@@ -123,6 +124,20 @@ class KeypointTracker {
   double search_step_ = 0.01;   // candidate offset, metres (10 x last keypoint residual)
   bool need_reference_ = true;  // after a lost stretch: re-acquire before estimating motion
 };
+
+// The paper's initial refinement: T = `rounds` times generate keypoints with the cube at the
+// pose and move the pose to their centroid (stopping early when nothing is seen); the result is
+// the round's pose that lay closest to its keypoints' centroid, with those keypoints (none:
+// nothing was seen).
+struct Refinement {
+  core::Pose pose;
+  Keypoints keypoints;
+};
+// Keypoints generated with the search cube at `prior` in refinement round `round`; nullopt when
+// the cube is empty.
+using KeypointSource = std::function<std::optional<Keypoints>(const core::Pose& prior, int round)>;
+Refinement refine_to_centroid(const core::Pose& start, int rounds,
+                              const KeypointSource& keypoints_at);
 
 // One line naming the options a report's "ours" ran with.
 std::string describe(const TrackerOptions& options);

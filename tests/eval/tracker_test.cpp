@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
 
@@ -68,6 +69,32 @@ TEST(TrackerTest, FlatDepthGivesFiniteProperPoses) {
     EXPECT_NEAR(r.pose.R.determinant(), 1.0, 1e-6);
     EXPECT_EQ(r.keypoints.rows(), r.lost ? 0 : 4);
   }
+}
+
+// Keypoints whose centroid lies halfway from the cube's centre to a point 10 cm along x: each
+// round's gap halves, so the refinement walks all the way there: a biased network carries the
+// cube off the object this way (a laptop model walked 15 cm from its GT pose in 10 rounds).
+std::optional<Keypoints> biased_keypoints(const core::Pose& prior, int /*round*/) {
+  const Eigen::Vector3d bias_target = object_pose().t + Eigen::Vector3d(0.1, 0, 0);
+  const Eigen::Vector3d centroid = prior.t + 0.5 * (bias_target - prior.t);
+  Keypoints k(4, 3);
+  k << 0.01, 0, 0, -0.01, 0, 0, 0, 0.02, 0, 0, -0.02, 0;
+  return Keypoints(k.rowwise() + centroid.transpose());
+}
+
+TEST(TrackerTest, RefinementKeepsTheMostSelfConsistentRound) {
+  const Refinement r = refine_to_centroid(object_pose(), 10, biased_keypoints);
+  // The last round's prior: 10 cm * (1 - 2^-9) along x; its gap is the smallest.
+  EXPECT_NEAR(r.pose.t.x(), 0.1 * (1 - std::pow(0.5, 9)), 1e-12);
+  EXPECT_NEAR((r.keypoints.colwise().mean().transpose() - r.pose.t).norm(), 0.1 * std::pow(0.5, 10),
+              1e-12);
+}
+
+TEST(TrackerTest, RefinementThatSeesNothingHasNoKeypoints) {
+  const Refinement r = refine_to_centroid(
+      object_pose(), 10, [](const core::Pose&, int) { return std::optional<Keypoints>(); });
+  EXPECT_EQ(r.keypoints.rows(), 0);
+  EXPECT_TRUE(r.pose.t.isApprox(object_pose().t));
 }
 
 TEST(TrackerTest, KeypointResidualOfExactMotionIsZero) {
