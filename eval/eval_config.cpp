@@ -38,6 +38,11 @@ core::ConfigSchema make_schema() {
   s.add_bool("tracker.candidate_search", false, "released code's 27 translation candidates");
   s.add_int("tracker.init_rounds", 10, 1, 100, "T of the initial refinement");
   const TrackerOptions tracker;
+  s.add_double("tracker.max_step_translation", tracker.max_step_translation, 0, 10,
+               "ours: a frame-to-frame move of the centre beyond this (metres) is a keypoint "
+               "failure: the pose keeps the prediction (0: no gate)");
+  s.add_double("tracker.max_step_rotation", tracker.max_step_rotation, 0, 4,
+               "ours: the same for the frame-to-frame turn (radians)");
   s.add_double("tracker.keyframe_degrees", tracker.keyframe_degrees, 0, 360,
                "view change that renews the reference keypoints (0: every frame, 360: frame 0's)");
   s.add_bool("tracker.stratified", tracker.stratified,
@@ -78,6 +83,8 @@ TrackerOptions tracker_options(const core::Config& c) {
   TrackerOptions o;
   o.candidate_search = c.get_bool("tracker.candidate_search");
   o.keyframe_degrees = c.get_double("tracker.keyframe_degrees");
+  o.max_step_translation = c.get_double("tracker.max_step_translation");
+  o.max_step_rotation = c.get_double("tracker.max_step_rotation");
   o.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
   o.measurement_gain = c.get_double("tracker.measurement_gain");
   o.velocity_gain = c.get_double("tracker.velocity_gain");

@@ -1,11 +1,13 @@
 // Every shipped config parses against its schema: evaluation configs (configs/eval*.yaml) against
-// `sixpack eval`'s, the rest against `sixpack train`'s.
+// `sixpack eval`'s, the rest against `sixpack train`'s; the eval config's tracker keys reach the
+// tracker.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "core/config.h"
 #include "eval/eval_config.h"
+#include "eval/tracker.h"
 #include "train/train_config.h"
 
 namespace sixpack::eval {
@@ -21,6 +23,22 @@ TEST(ShippedConfigs, EveryOneParsesAgainstItsSchema) {
     ++checked;
   }
   EXPECT_GE(checked, 12);  // 6 categories, demo, smoke, no-anchor and 3 evaluations
+}
+
+TEST(EvalConfig, TrackerKeysReachTheTrackerAndDefaultToItsDefaults) {
+  const TrackerOptions defaults;
+  const TrackerOptions plain = tracker_options(core::Config::defaults(eval_schema()));
+  EXPECT_EQ(plain.max_step_translation, defaults.max_step_translation);
+  EXPECT_EQ(plain.max_step_rotation, defaults.max_step_rotation);
+  EXPECT_EQ(plain.keyframe_degrees, defaults.keyframe_degrees);
+  EXPECT_EQ(plain.velocity_gain, defaults.velocity_gain);
+  const TrackerOptions set = tracker_options(core::Config::defaults(
+      eval_schema(), {"tracker.max_step_translation=0.03", "tracker.max_step_rotation=0.2",
+                      "tracker.keyframe_degrees=5", "tracker.stratified=false"}));
+  EXPECT_EQ(set.max_step_translation, 0.03);
+  EXPECT_EQ(set.max_step_rotation, 0.2);
+  EXPECT_EQ(set.keyframe_degrees, 5.0);
+  EXPECT_FALSE(set.stratified);
 }
 
 }  // namespace
