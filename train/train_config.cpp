@@ -71,6 +71,9 @@ core::ConfigSchema make_schema() {
   s.add_int("schedule.log_every", 10, 1, 1000000, "steps between metrics.jsonl lines");
   s.add_int("schedule.val_every", 100, 1, 1000000, "steps between validations");
   s.add_int("schedule.val_pairs", 32, 1, 100000, "validation pairs (fixed, val instances)");
+  s.add_int("schedule.val_seed", 0, 0, INT64_MAX,
+            "seed of the validation pairs, so runs of other seeds are scored on the same pairs "
+            "(0: the master seed)");
   s.add_int("schedule.checkpoint_every", 100, 1, 1000000, "steps between checkpoints");
   s.add_int("schedule.keep_checkpoints", 3, 1, 1000, "step checkpoints kept");
   return s;

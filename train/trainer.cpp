@@ -259,7 +259,9 @@ class PairSource {
 // The fixed validation set: pairs of the held-out val instances, from their own seed stream.
 std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
   const int64_t count = c.get_int("schedule.val_pairs");
-  data::PairQueue queue(pair_config(c, "val"), static_cast<uint64_t>(c.get_int("seed")), 0, count,
+  const int64_t val_seed = c.get_int("schedule.val_seed");
+  const int64_t seed = val_seed > 0 ? val_seed : c.get_int("seed");
+  data::PairQueue queue(pair_config(c, "val"), static_cast<uint64_t>(seed), 0, count,
                         std::max<int>(1, static_cast<int>(c.get_int("data.workers"))));
   std::vector<core::TrainingPair> pairs;
   while (auto pair = queue.next()) pairs.push_back(std::move(*pair));

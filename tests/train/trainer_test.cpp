@@ -189,6 +189,27 @@ TEST_F(TrainerTest, InitStartsFromTheGivenWeights) {
   EXPECT_NE(message.find(missing), std::string::npos) << message;
 }
 
+TEST_F(TrainerTest, ValidationSeedFixesTheValidationPairsAcrossSeeds) {
+  // With a zero learning rate every run validates the same weights: runs of other seeds score
+  // the same on the same validation seed, and differently on another.
+  TrainOptions quiet;
+  quiet.quiet = true;
+  train(smoke(root, "first"), quiet);
+  const std::string given = latest_checkpoint(root + "/first");
+  const auto best_validation = [&](const std::string& name, int seed, int val_seed) {
+    return train(smoke(root, name,
+                       {"model.init=" + given, "optim.lr=0", "optim.schedule=constant",
+                        "seed=" + std::to_string(seed),
+                        "schedule.val_seed=" + std::to_string(val_seed)}),
+                 quiet)
+        .best_validation;
+  };
+  const double a = best_validation("a", 2, 7), b = best_validation("b", 3, 7);
+  const double c = best_validation("c", 3, 8);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
 TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
   TrainOptions options;
   options.quiet = true;
