@@ -1,7 +1,7 @@
 seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
-  name: "eval_pretrained"  # report directory name under run.root
+  name: "s5"  # report directory name under run.root
   root: "runs/bench"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
@@ -41,6 +41,8 @@ robustness:
 tracker:
   candidate_search: false  # released code's 27 translation candidates
   init_rounds: 10  # T of the initial refinement
+  max_step_translation: 0.1  # ours: a frame-to-frame move of the centre beyond this (metres) is a keypoint failure: the pose keeps the prediction (0: no gate)
+  max_step_rotation: 0.6  # ours: the same for the frame-to-frame turn (radians)
   keyframe_degrees: 10.0  # view change that renews the reference keypoints (0: every frame, 360: frame 0's)
   stratified: true  # systematic instead of random point sampling per frame, for ours
   num_points: 0  # points per frame for ours (0: the model's training setting)
