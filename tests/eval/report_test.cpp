@@ -47,10 +47,10 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
             std::string::npos);
   const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
   const auto& track = json.at("methods").at(1).at("tracks").at(0);
-  EXPECT_EQ(track["scene"], 2);
-  EXPECT_EQ(track["instance_id"], 7);
-  EXPECT_EQ(track["category"], "mug");
-  EXPECT_EQ(track["5deg5cm"], 100.0);
+  EXPECT_EQ(track.at("scene"), 2);
+  EXPECT_EQ(track.at("instance_id"), 7);
+  EXPECT_EQ(track.at("category"), "mug");
+  EXPECT_EQ(track.at("5deg5cm"), 100.0);
   EXPECT_FALSE(track.contains("stability_5deg5cm"));
 }
 
