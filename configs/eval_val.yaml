@@ -1,14 +1,18 @@
-# Validation sequences for tuning the tracker: val-split instances in other scenes (seed 1275),
-# so tracker settings are chosen without looking at the benchmark's test sequences.
+# Validation sequences for tuning the tracker and choosing training cycles: val-split instances
+# in other scenes (seed 1275), so choices are made without looking at the benchmark's test
+# sequences. Ten scenes film ten val instances per category (one track each): the first four
+# scenes and instances alone over-rated what carried over to the benchmark.
 # sixpack eval configs/eval_val.yaml [tracker.*=...]
 run:
   name: eval_val
 sequences:
-  root: datasets/val_sequences
+  root: datasets/val_sequences_10
   split: val
   seed: 1275
-  scenes: 4
+  scenes: 10
   frames: 300
+  instances:
+    val: 10
 models:
   bottle: models/pretrained/bottle/weights.safetensors
   bowl: models/pretrained/bowl/weights.safetensors

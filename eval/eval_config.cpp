@@ -2,6 +2,7 @@
 
 #include "data/categories.h"
 #include "data/instance_split.h"
+#include "data/scene_generator.h"
 
 namespace sixpack::eval {
 
@@ -22,6 +23,13 @@ core::ConfigSchema make_schema() {
   s.add_string("sequences.split", "test", {"test", "val"},
                "instances to film: test (the benchmark) or val (tuning the tracker)");
   s.add_int("sequences.max_frames", 0, 0, 100000, "evaluate only the first N frames (0: all)");
+  // Scene k films each category's k-th instance of the split, cycling, so more instances than
+  // the default need at least as many scenes to be seen.
+  const data::SplitCounts filmed = data::InstanceSource{}.counts;
+  s.add_int("sequences.instances.test", filmed.test, 1, 1000,
+            "test instances per category, cycled over the scenes");
+  s.add_int("sequences.instances.val", filmed.val, 1, 1000,
+            "val instances per category, cycled over the scenes");
   for (const auto& category : data::categories()) {
     s.add_string("models." + category.name, "", {},
                  "6-PACK run dir or weights (.safetensors); empty: category not evaluated");
@@ -73,6 +81,8 @@ data::SequenceSettings sequence_settings(const core::Config& c) {
   s.frames = static_cast<int>(c.get_int("sequences.frames"));
   s.seed = static_cast<uint64_t>(c.get_int("sequences.seed"));
   s.split = data::split_from_name(c.get_string("sequences.split"));
+  s.instances.counts.test = static_cast<int>(c.get_int("sequences.instances.test"));
+  s.instances.counts.val = static_cast<int>(c.get_int("sequences.instances.val"));
   s.intrinsics =
       core::scaled_intrinsics(s.intrinsics, static_cast<int>(c.get_int("sequences.width")),
                               static_cast<int>(c.get_int("sequences.height")));

@@ -1,6 +1,6 @@
 // Every shipped config parses against its schema: evaluation configs (configs/eval*.yaml) against
 // `sixpack eval`'s, the rest against `sixpack train`'s; the eval config's tracker keys reach the
-// tracker.
+// tracker and the instance counts reach the sequence generator.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -39,6 +39,19 @@ TEST(EvalConfig, TrackerKeysReachTheTrackerAndDefaultToItsDefaults) {
   EXPECT_EQ(set.max_step_rotation, 0.2);
   EXPECT_EQ(set.keyframe_degrees, 5.0);
   EXPECT_FALSE(set.stratified);
+}
+
+TEST(EvalConfig, FilmedInstanceCountsReachTheSequencesAndDefaultToTheGenerators) {
+  const data::SplitCounts defaults = data::InstanceSource{}.counts;
+  const data::SequenceSettings plain = sequence_settings(core::Config::defaults(eval_schema()));
+  EXPECT_EQ(plain.instances.counts.test, defaults.test);
+  EXPECT_EQ(plain.instances.counts.val, defaults.val);
+  EXPECT_EQ(plain.instances.counts.train, defaults.train);
+  const data::SequenceSettings set = sequence_settings(core::Config::defaults(
+      eval_schema(), {"sequences.instances.val=9", "sequences.instances.test=5"}));
+  EXPECT_EQ(set.instances.counts.val, 9);
+  EXPECT_EQ(set.instances.counts.test, 5);
+  EXPECT_EQ(set.instances.counts.train, defaults.train);
 }
 
 }  // namespace
