@@ -1,7 +1,7 @@
-seed: 1  # master seed: instances, pairs, weights, order
+seed: 5  # master seed: instances, pairs, weights, order
 run:
-  name: "mug_noanchor"  # run directory name under run.root
-  root: "runs/long"  # folder holding run directories
+  name: "c5"  # run directory name under run.root
+  root: "runs/na"  # folder holding run directories
 data:
   category: "mug"  # category trained
   instances:
@@ -10,7 +10,7 @@ data:
     test: 2  # held-out test instances (eval sequences)
   manifest: ""  # instance manifest JSON (e.g. ShapeNet OBJs); empty: procedural instances
   instance_seed: 1  # master seed of the procedural instances
-  dataset: "datasets/pairs_mug_noanchor"  # pairs folder from `sixpack data make` (same config and seed); empty: render live
+  dataset: ""  # pairs folder from `sixpack data make` (same config and seed); empty: render live
   workers: 1  # pair-rendering threads (0: render on the training thread)
   queue: 16  # pairs buffered ahead of the trainer
   image:
@@ -34,7 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: "models/pretrained/mug_noanchor/weights.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  init: "runs/na/c4/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
@@ -55,9 +55,10 @@ optim:
   accumulate: 2  # pairs whose gradients make one step
   clip_norm: 10.0  # gradient-norm clip (0: off)
 schedule:
-  steps: 8000  # optimiser steps
+  steps: 4000  # optimiser steps
   log_every: 50  # steps between metrics.jsonl lines
   val_every: 1000  # steps between validations
   val_pairs: 32  # validation pairs (fixed, val instances)
+  val_seed: 0  # seed of the validation pairs, so runs of other seeds are scored on the same pairs (0: the master seed)
   checkpoint_every: 500  # steps between checkpoints
   keep_checkpoints: 3  # step checkpoints kept

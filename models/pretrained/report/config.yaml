@@ -1,8 +1,8 @@
 seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
-  name: "s5"  # report directory name under run.root
-  root: "runs/bench"  # folder holding run directories
+  name: "eval_pretrained"  # report directory name under run.root
+  root: "runs"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -13,6 +13,9 @@ sequences:
   seed: 275  # seed of the generated scenes
   split: "test"  # instances to film: test (the benchmark) or val (tuning the tracker)
   max_frames: 0  # evaluate only the first N frames (0: all)
+  instances:
+    test: 3  # test instances per category, cycled over the scenes
+    val: 4  # val instances per category, cycled over the scenes
 models:
   bottle: "models/pretrained/bottle/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   bowl: "models/pretrained/bowl/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
