@@ -43,9 +43,10 @@ core::ConfigSchema make_schema() {
   s.add_double("init.noise", 0.02, 0, 1, "initial pose: GT + U(+-noise) per axis, metres");
   s.add_int("robustness.seeds", 5, 0, 100, "extra runs of ours with other init-noise seeds");
   s.add_double("robustness.drop_fraction", 0.14, 0, 0.9, "dropped-frames run (0: off)");
-  s.add_bool("tracker.candidate_search", false, "released code's 27 translation candidates");
-  s.add_int("tracker.init_rounds", 10, 1, 100, "T of the initial refinement");
   const TrackerOptions tracker;
+  s.add_bool("tracker.candidate_search", tracker.candidate_search,
+             "released code's 27 translation candidates");
+  s.add_int("tracker.init_rounds", tracker.init_rounds, 1, 100, "T of the initial refinement");
   s.add_double("tracker.max_step_translation", tracker.max_step_translation, 0, 10,
                "ours: a frame-to-frame move of the centre beyond this (metres) is a keypoint "
                "failure: the pose keeps the prediction (0: no gate)");

@@ -32,6 +32,8 @@ TEST(EvalConfig, TrackerKeysReachTheTrackerAndDefaultToItsDefaults) {
   EXPECT_EQ(plain.max_step_rotation, defaults.max_step_rotation);
   EXPECT_EQ(plain.keyframe_degrees, defaults.keyframe_degrees);
   EXPECT_EQ(plain.velocity_gain, defaults.velocity_gain);
+  EXPECT_EQ(plain.candidate_search, defaults.candidate_search);
+  EXPECT_EQ(plain.init_rounds, defaults.init_rounds);
   const TrackerOptions set = tracker_options(core::Config::defaults(
       eval_schema(), {"tracker.max_step_translation=0.03", "tracker.max_step_rotation=0.2",
                       "tracker.keyframe_degrees=5", "tracker.stratified=false"}));
