@@ -47,11 +47,12 @@ std::string describe(const TrackerOptions& o) {
   return fmt::format(
       "velocity gain {} (the paper's constant velocity: 1), measurement gain {}, reference "
       "keypoints renewed after {}° of view change (0: every frame), {} points per frame ({} "
-      "sampling), T = {} refinement rounds{}",
+      "sampling), T = {} refinement rounds, inter-frame steps beyond {:g} cm or {:g} rad "
+      "rejected (0: no gate){}",
       o.velocity_gain, o.measurement_gain, o.keyframe_degrees,
       o.num_points > 0 ? std::to_string(o.num_points) : "the model's",
-      o.stratified ? "systematic" : "random", o.init_rounds,
-      o.candidate_search ? ", 27-candidate search" : "");
+      o.stratified ? "systematic" : "random", o.init_rounds, o.max_step_translation * 100,
+      o.max_step_rotation, o.candidate_search ? ", 27-candidate search" : "");
 }
 
 double view_change_degrees(const core::Pose& a, const core::Pose& b) {

@@ -35,11 +35,14 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   options.velocity_gain = 1;
   options.num_points = 1000;
   options.stratified = false;
+  options.max_step_translation = 0.05;
+  options.max_step_rotation = 0;
   r.tracker = describe(options);
   write_report(r, dir.string(), "test");
   const std::string md = core::read_text(path("report.md"));
   EXPECT_NE(md.find("Tracker of \"ours\": velocity gain 1 (the paper's"), std::string::npos) << md;
   EXPECT_NE(md.find("1000 points per frame (random sampling)"), std::string::npos) << md;
+  EXPECT_NE(md.find("steps beyond 5 cm or 0 rad rejected (0: no gate)"), std::string::npos) << md;
   EXPECT_NE(md.find("| bowl | 5°5cm (%) | 100.0 | - |"), std::string::npos) << md;
   EXPECT_NE(md.find("| mug | 5°5cm (%) | 100.0 | 100.0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| **overall** | 5°5cm (%) | 100.0 | 100.0* |"), std::string::npos) << md;
