@@ -1,7 +1,7 @@
-seed: 6  # master seed: instances, pairs, weights, order
+seed: 12  # master seed: instances, pairs, weights, order
 run:
-  name: "laptop"  # run directory name under run.root
-  root: "runs/c6"  # folder holding run directories
+  name: "laptop_c12"  # run directory name under run.root
+  root: "runs/s7"  # folder holding run directories
 data:
   category: "laptop"  # category trained
   instances:
@@ -34,7 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: "runs/c5/laptop/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  init: "models/pretrained/laptop/weights.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
@@ -47,9 +47,9 @@ loss:
   theta_scale: 0.01  # scale of rho's angle (symmetric classes)
 optim:
   name: "adam"  # optimiser
-  lr: 0.0005  # learning rate
+  lr: 0.0002  # learning rate
   schedule: "cosine"  # learning rate over the run: constant, or a cosine from optim.lr to optim.lr_min
-  lr_min: 2e-05  # learning rate at the last step of a cosine schedule
+  lr_min: 1e-05  # learning rate at the last step of a cosine schedule
   momentum: 0.9  # SGD momentum
   weight_decay: 0.0  # L2 weight decay
   accumulate: 2  # pairs whose gradients make one step
@@ -59,5 +59,6 @@ schedule:
   log_every: 50  # steps between metrics.jsonl lines
   val_every: 1000  # steps between validations
   val_pairs: 32  # validation pairs (fixed, val instances)
+  val_seed: 0  # seed of the validation pairs, so runs of other seeds are scored on the same pairs (0: the master seed)
   checkpoint_every: 500  # steps between checkpoints
   keep_checkpoints: 3  # step checkpoints kept

@@ -1,8 +1,8 @@
 seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
-  name: "eval_pretrained"  # report directory name under run.root
-  root: "runs"  # folder holding run directories
+  name: "bench"  # report directory name under run.root
+  root: "runs/s7"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
