@@ -404,6 +404,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
   }
   results.sequences = static_cast<int>(readers.size());
   results.drop_fraction = c.get_double("robustness.drop_fraction");
+  results.intervals = {static_cast<int>(c.get_int("report.resamples")),
+                       c.get_double("report.confidence"), static_cast<uint64_t>(c.get_int("seed"))};
   return results;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "eval/bootstrap.h"
 #include "eval/metrics.h"
 
 namespace sixpack::eval {
@@ -44,6 +45,7 @@ struct EvalResults {
   std::string tracker;             // the options "ours" ran with (eval::describe)
   int sequences = 0;
   double drop_fraction = 0;
+  BootstrapOptions intervals;  // resamples 0: the report gives no intervals
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;

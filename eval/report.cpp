@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <utility>
 
 #include "core/io.h"
 #include "core/svg_plot.h"
@@ -44,12 +46,24 @@ std::string table_block(const std::string& title, const std::vector<Summary>& co
   return s;
 }
 
-std::string main_table(const EvalResults& r) {
+constexpr const char* kPartialNote =
+    "\n\\* over the categories this method has a model for only.\n";
+
+bool covers_fewer(const MethodResult& m, const EvalResults& r) {
+  return m.by_category.size() < r.categories.size();
+}
+
+// "| category | metric | <method> ... |" and its rule.
+std::string table_header(const std::vector<MethodResult>& methods) {
   std::string s = "| category | metric |";
-  for (const auto& m : r.methods) s += " " + m.name + " |";
+  for (const auto& m : methods) s += " " + m.name + " |";
   s += "\n|---|---|";
-  for (size_t i = 0; i < r.methods.size(); ++i) s += "---|";
-  s += "\n";
+  for (size_t i = 0; i < methods.size(); ++i) s += "---|";
+  return s + "\n";
+}
+
+std::string main_table(const EvalResults& r) {
+  std::string s = table_header(r.methods);
   for (const auto& category : r.categories) {
     std::vector<Summary> columns;
     for (const auto& m : r.methods) {
@@ -62,13 +76,124 @@ std::string main_table(const EvalResults& r) {
   std::vector<bool> partial;
   for (const auto& m : r.methods) {
     overall.push_back(m.overall().summary());
-    partial.push_back(m.by_category.size() < r.categories.size());
+    partial.push_back(covers_fewer(m, r));
   }
   s += table_block("**overall**", overall, partial);
   if (std::find(partial.begin(), partial.end(), true) != partial.end()) {
-    s += "\n\\* over the categories this method has a model for only.\n";
+    s += kPartialNote;
   }
   return s;
+}
+
+// Bootstrap intervals (eval/bootstrap.h) of the 5°5cm and IoU25 percentages, per category and
+// overall, for the main methods; a track is one sequence of a category's accumulator.
+using FramePass = bool (FrameMetrics::*)() const;
+
+std::vector<TrackHits> track_hits(const MethodResult& m, const std::string& category,
+                                  FramePass pass) {
+  std::vector<TrackHits> hits;
+  const auto it = m.by_category.find(category);
+  if (it == m.by_category.end()) return hits;
+  for (const auto& sequence : it->second.sequences()) {
+    TrackHits t{static_cast<int64_t>(sequence.size()), 0};
+    for (const auto& f : sequence) t.hits += (f.*pass)();
+    hits.push_back(t);
+  }
+  return hits;
+}
+
+StratifiedTracks stratified_hits(const MethodResult& m, const std::vector<std::string>& categories,
+                                 FramePass pass) {
+  StratifiedTracks strata;
+  for (const auto& category : categories) strata.push_back(track_hits(m, category, pass));
+  return strata;
+}
+
+const MethodResult* find_method(const EvalResults& r, const std::string& name) {
+  for (const auto& m : r.methods) {
+    if (m.name == name) return &m;
+  }
+  return nullptr;
+}
+
+struct IntervalCell {
+  double value;
+  Interval interval;
+};
+
+IntervalCell interval_cell(const StratifiedTracks& strata, const BootstrapOptions& o) {
+  return {pooled_percent(strata), percent_interval(strata, o)};
+}
+
+std::string format_cell(const IntervalCell& c) {
+  if (!std::isfinite(c.value)) return "-";
+  return fmt::format("{} [{}, {}]", number(c.value), number(c.interval.low),
+                     number(c.interval.high));
+}
+
+// ours / ICP on overall 5°5cm with its paired interval, over the categories both have.
+std::optional<IntervalCell> ours_over_icp(const EvalResults& r) {
+  const MethodResult* ours = find_method(r, "ours");
+  const MethodResult* icp = find_method(r, "ICP");
+  if (!ours || !icp) return std::nullopt;
+  std::vector<std::string> shared;
+  for (const auto& category : r.categories) {
+    if (ours->by_category.count(category) && icp->by_category.count(category))
+      shared.push_back(category);
+  }
+  const auto a = stratified_hits(*ours, shared, &FrameMetrics::within_5deg_5cm);
+  const auto b = stratified_hits(*icp, shared, &FrameMetrics::within_5deg_5cm);
+  for (size_t c = 0; c < shared.size(); ++c) {
+    if (a[c].size() != b[c].size()) return std::nullopt;  // not the same tracks
+  }
+  return IntervalCell{pooled_percent(a) / pooled_percent(b), ratio_interval(a, b, r.intervals)};
+}
+
+// The markdown section and the report.json object of the intervals.
+std::pair<std::string, nlohmann::json> intervals_section(const EvalResults& r) {
+  const BootstrapOptions& o = r.intervals;
+  const std::string level = number(100 * o.level, 0);
+  std::string s = fmt::format(
+      "## Confidence intervals\n\n{} % percentile-bootstrap intervals: {} resamples of whole "
+      "tracks, drawn with replacement within each category. A difference between methods inside "
+      "these intervals is not resolved by this many tracks.\n\n",
+      level, o.resamples);
+  s += table_header(r.methods);
+  nlohmann::json j = {{"level", o.level}, {"resamples", o.resamples}};
+  struct Metric {
+    const char* key;
+    const char* label;
+    FramePass pass;
+  };
+  const Metric metrics[] = {{"5deg5cm", "5°5cm", &FrameMetrics::within_5deg_5cm},
+                            {"iou25", "IoU25", &FrameMetrics::iou25}};
+  auto rows = [&](const std::string& title, const std::string& key,
+                  const std::vector<std::string>& categories) {
+    for (const auto& metric : metrics) {
+      s += fmt::format("| {} | {} (%) |", title, metric.label);
+      for (const auto& m : r.methods) {
+        const IntervalCell c = interval_cell(stratified_hits(m, categories, metric.pass), o);
+        const bool partial = key == "overall" && covers_fewer(m, r) && std::isfinite(c.value);
+        s += fmt::format(" {}{} |", format_cell(c), partial ? "*" : "");
+        if (std::isfinite(c.value))
+          j["methods"][m.name][key][metric.key] = {c.value, c.interval.low, c.interval.high};
+      }
+      s += "\n";
+    }
+  };
+  for (const auto& category : r.categories) rows(category, category, {category});
+  rows("**overall**", "overall", r.categories);
+  if (std::any_of(r.methods.begin(), r.methods.end(),
+                  [&](const MethodResult& m) { return covers_fewer(m, r); }))
+    s += kPartialNote;
+  if (const auto ratio = ours_over_icp(r)) {
+    s += fmt::format(
+        "\nours / ICP, overall 5°5cm: {:.2f} ({} % interval {:.2f}–{:.2f}, the same tracks drawn "
+        "for both).\n",
+        ratio->value, level, ratio->interval.low, ratio->interval.high);
+    j["ours_over_icp_5deg5cm"] = {ratio->value, ratio->interval.low, ratio->interval.high};
+  }
+  return {s + "\n", j};
 }
 
 nlohmann::json method_json(const MethodResult& m) {
@@ -154,6 +279,12 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
       "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
       "failures in 5°5cm and IoU25.\n\n";
   md += main_table(r) + "\n";
+  nlohmann::json intervals;
+  if (r.intervals.resamples > 0) {
+    auto [section, json] = intervals_section(r);
+    md += section;
+    intervals = std::move(json);
+  }
   md += "## Stability (Fig. 5)\n\n![stability](stability.svg)\n\n";
   md += robustness_section(r);
   md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
@@ -177,6 +308,7 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m));
   for (const auto& m : r.dropped_frames)
     j["robustness"]["dropped_frames"].push_back(method_json(m));
+  if (!intervals.is_null()) j["intervals"] = std::move(intervals);
   for (const auto& s : r.samples)
     j["samples"].push_back({{"category", s.category}, {"path", s.path}});
   core::write_text_atomic(out_dir + "/stability.svg", stability_svg(r));

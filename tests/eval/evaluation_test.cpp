@@ -36,7 +36,7 @@ class EvaluationTest : public ::testing::Test {
         {"run.root=" + root, "sequences.root=" + root + "/sequences", "sequences.scenes=1",
          "sequences.frames=6", "models.mug=" + root + "/model", "no_anchor.mug=" + root + "/model",
          "robustness.seeds=1", "robustness.drop_fraction=0.34", "report.sample_frames=1",
-         "threads=" + std::to_string(threads)});
+         "report.resamples=500", "report.confidence=0.9", "threads=" + std::to_string(threads)});
     const std::string out = root + "/report_" + std::to_string(threads);
     fs::create_directories(out);
     return evaluate(config, out);
@@ -66,6 +66,9 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   ASSERT_EQ(r.dropped_frames.size(), 1u);
   EXPECT_EQ(r.dropped_frames[0].frames, 4);  // 2 of 6 frames removed, never the first
   EXPECT_EQ(r.samples.size(), 1u);
+  EXPECT_EQ(r.intervals.resamples, 500);  // the report's bootstrap follows the config
+  EXPECT_EQ(r.intervals.level, 0.9);
+  EXPECT_EQ(r.intervals.seed, 1u);
 }
 
 TEST_F(EvaluationTest, ThreadsDoNotChangeTheNumbers) {

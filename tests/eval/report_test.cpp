@@ -20,7 +20,55 @@ MetricAccumulator perfect_frames(int n) {
   return acc;
 }
 
+// Tracks of n frames each, one sequence per track: track k passes passes[k] frames, the rest lost.
+MetricAccumulator tracks_passing(int n, const std::vector<int>& passes) {
+  MetricAccumulator acc;
+  for (const int pass : passes) {
+    acc.next_sequence();
+    for (int i = 0; i < n; ++i) {
+      FrameResult f{core::Pose::identity(), core::Pose::identity()};
+      if (i >= pass) f.predicted.reset();
+      acc.add(f);
+    }
+  }
+  return acc;
+}
+
 using Report = testing::TempDirTest;
+
+TEST_F(Report, ConfidenceIntervalsResampleWholeTracks) {
+  // ICP passes every frame of both mug tracks; ours all of one track and none of the other, so
+  // its resamples are 0 %, 50 % and 100 % and the paired ratio's are 0, 0.5 and 1.
+  EvalResults r;
+  r.categories = {"mug"};
+  r.methods.resize(2);
+  r.methods[0].name = "ICP";
+  r.methods[0].by_category = {{"mug", tracks_passing(4, {4, 4})}};
+  r.methods[1].name = "ours";
+  r.methods[1].by_category = {{"mug", tracks_passing(4, {4, 0})}};
+  write_report(r, dir.string(), "test");
+  const std::string md = core::read_text(path("report.md"));
+  EXPECT_NE(md.find("## Confidence intervals\n\n95 % percentile-bootstrap intervals: 2000"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| mug | 5°5cm (%) | 100.0 [100.0, 100.0] | 50.0 [0.0, 100.0] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| **overall** | IoU25 (%) | 100.0 [100.0, 100.0] | 50.0 [0.0, 100.0] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("ours / ICP, overall 5°5cm: 0.50 (95 % interval 0.00–1.00"), std::string::npos)
+      << md;
+  const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
+  const auto& intervals = json.at("intervals");
+  EXPECT_EQ(intervals.at("methods").at("ours").at("mug").at("5deg5cm"),
+            nlohmann::json({50.0, 0.0, 100.0}));
+  EXPECT_EQ(intervals.at("ours_over_icp_5deg5cm"), nlohmann::json({0.5, 0.0, 1.0}));
+
+  r.intervals.resamples = 0;
+  write_report(r, dir.string(), "test");
+  EXPECT_EQ(core::read_text(path("report.md")).find("Confidence intervals"), std::string::npos);
+}
 
 TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   EvalResults r;
@@ -48,6 +96,9 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   EXPECT_NE(md.find("| **overall** | 5°5cm (%) | 100.0 | 100.0* |"), std::string::npos) << md;
   EXPECT_NE(md.find("\\* over the categories this method has a model for only."),
             std::string::npos);
+  EXPECT_NE(md.find("| **overall** | 5°5cm (%) | 100.0 [100.0, 100.0] | 100.0 [100.0, 100.0]* |"),
+            std::string::npos)
+      << md;
   const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
   const auto& track = json.at("methods").at(1).at("tracks").at(0);
   EXPECT_EQ(track.at("scene"), 2);
