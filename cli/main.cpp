@@ -16,6 +16,7 @@
 #include "data/pair_queue.h"
 #include "data/sequence_reader.h"
 #include "data/sequences.h"
+#include "eval/compare.h"
 #include "eval/eval_config.h"
 #include "eval/evaluation.h"
 #include "eval/model_loader.h"
@@ -184,6 +185,20 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
   eval_cmd->add_option("overrides", overrides, "key=value overrides");
 
+  std::string base_report, new_report, method = "ours";
+  eval::BootstrapOptions compare_options;
+  auto* compare_cmd = app.add_subcommand(
+      "compare", "two evaluations of the same sequences, track by track, with paired intervals");
+  compare_cmd->add_option("base", base_report, "report.json or its run directory")->required();
+  compare_cmd->add_option("new", new_report, "report.json or its run directory")->required();
+  compare_cmd->add_option("--method", method, "method column to compare")->capture_default_str();
+  compare_cmd->add_option("--resamples", compare_options.resamples, "bootstrap resamples")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  compare_cmd->add_option("--confidence", compare_options.level, "interval level")
+      ->check(CLI::Range(0.5, 0.999))
+      ->capture_default_str();
+
   auto* track_cmd =
       app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
   track_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
@@ -234,6 +249,11 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   try {
     if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
     if (*eval_cmd) return run_eval(config_path, overrides);
+    if (*compare_cmd) {
+      fmt::print("{}", eval::comparison_markdown(eval::compare_reports(base_report, new_report,
+                                                                       method, compare_options)));
+      return 0;
+    }
     if (*track_cmd) {
       track_options.temporal = !no_temporal;
       return run_track(weights, sequence, instance, init_pose, out, track_options);

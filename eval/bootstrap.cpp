@@ -69,6 +69,23 @@ Totals picked_totals(const StratifiedTracks& tracks, const Picks& picks) {
   return t;
 }
 
+// stat(pooled percent of a, of b) over paired resamples.
+Interval paired_interval(const StratifiedTracks& a, const StratifiedTracks& b,
+                         const std::function<double(double, double)>& stat,
+                         const BootstrapOptions& options) {
+  core::check(a.size() == b.size(), "bootstrap: {} against {} categories", a.size(), b.size());
+  for (size_t c = 0; c < a.size(); ++c) {
+    core::check(a[c].size() == b[c].size(), "bootstrap: category {}: {} against {} tracks", c,
+                a[c].size(), b[c].size());
+  }
+  return bootstrap(
+      a,
+      [&](const Picks& picks) {
+        return stat(picked_totals(a, picks).percent(), picked_totals(b, picks).percent());
+      },
+      options);
+}
+
 }  // namespace
 
 double pooled_percent(const StratifiedTracks& tracks) {
@@ -86,20 +103,19 @@ Interval percent_interval(const StratifiedTracks& tracks, const BootstrapOptions
 
 Interval ratio_interval(const StratifiedTracks& a, const StratifiedTracks& b,
                         const BootstrapOptions& options) {
-  core::check(a.size() == b.size(), "bootstrap: {} against {} categories", a.size(), b.size());
-  for (size_t c = 0; c < a.size(); ++c) {
-    core::check(a[c].size() == b[c].size(), "bootstrap: category {}: {} against {} tracks", c,
-                a[c].size(), b[c].size());
-  }
-  return bootstrap(
-      a,
-      [&](const Picks& picks) {
-        const double pa = picked_totals(a, picks).percent();
-        const double pb = picked_totals(b, picks).percent();
+  return paired_interval(
+      a, b,
+      [](double pa, double pb) {
         if (pa == 0 && pb == 0) return std::numeric_limits<double>::quiet_NaN();
         return pb == 0 ? std::numeric_limits<double>::infinity() : pa / pb;
       },
       options);
+}
+
+Interval difference_interval(const StratifiedTracks& a, const StratifiedTracks& b,
+                             const BootstrapOptions& options) {
+  return paired_interval(
+      a, b, [](double pa, double pb) { return pb - pa; }, options);
 }
 
 }  // namespace sixpack::eval

@@ -36,10 +36,17 @@ double pooled_percent(const StratifiedTracks& tracks);
 // Interval of pooled_percent.
 Interval percent_interval(const StratifiedTracks& tracks, const BootstrapOptions& options);
 
-// Interval of pooled_percent(a) / pooled_percent(b), where a[c][t] and b[c][t] are the same track
-// under two methods and are drawn together (a paired bootstrap). Resamples where both are 0 are
-// left out; where only b is 0 the ratio is +inf. a and b must have the same shape.
+// Paired intervals: a[c][t] and b[c][t] are the same track under two methods (or models) and are
+// drawn together, so what the tracks share (a hard scene) does not widen the interval. a and b
+// must have the same shape.
+
+// Interval of pooled_percent(a) / pooled_percent(b). Resamples where both are 0 are left out;
+// where only b is 0 the ratio is +inf.
 Interval ratio_interval(const StratifiedTracks& a, const StratifiedTracks& b,
                         const BootstrapOptions& options);
+
+// Interval of pooled_percent(b) - pooled_percent(a), percentage points.
+Interval difference_interval(const StratifiedTracks& a, const StratifiedTracks& b,
+                             const BootstrapOptions& options);
 
 }  // namespace sixpack::eval

@@ -77,4 +77,20 @@ TEST_F(CliTest, MissingMeshIsAnErrorNamingIt) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+TEST_F(CliTest, CompareTablesTwoReportsAndNamesABadOne) {
+  const std::string report =
+      write("report.json",
+            R"({"categories": ["mug"], "methods": [{"name": "ours", "tracks": [{"scene": 1,
+      "instance_id": 6, "category": "mug", "frames": 4, "5deg5cm": 50.0, "frames_iou25": 4}]}]})");
+  const Outcome same = run("compare " + report + " " + dir.string());
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find("| mug | 5°5cm | 1 | 50.0 | 50.0 | +0.0 [+0.0, +0.0] | no |"),
+            std::string::npos)
+      << same.output;
+  const std::string bad = write("bad.json", "[1, 2");
+  const Outcome o = run("compare " + report + " " + bad);
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find(bad + ": not valid JSON"), std::string::npos) << o.output;
+}
+
 }  // namespace
