@@ -185,13 +185,14 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
   eval_cmd->add_option("overrides", overrides, "key=value overrides");
 
-  std::string base_report, new_report, method = "ours";
+  std::string base_report, new_report, method = "ours", new_method;
   eval::BootstrapOptions compare_options;
   auto* compare_cmd = app.add_subcommand(
       "compare", "two evaluations of the same sequences, track by track, with paired intervals");
   compare_cmd->add_option("base", base_report, "report.json or its run directory")->required();
   compare_cmd->add_option("new", new_report, "report.json or its run directory")->required();
   compare_cmd->add_option("--method", method, "method column to compare")->capture_default_str();
+  compare_cmd->add_option("--new-method", new_method, "method column of NEW (default: --method)");
   compare_cmd->add_option("--resamples", compare_options.resamples, "bootstrap resamples")
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
@@ -250,8 +251,10 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
     if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
     if (*eval_cmd) return run_eval(config_path, overrides);
     if (*compare_cmd) {
-      fmt::print("{}", eval::comparison_markdown(eval::compare_reports(base_report, new_report,
-                                                                       method, compare_options)));
+      const auto comparison =
+          eval::compare_reports(base_report, method, new_report,
+                                new_method.empty() ? method : new_method, compare_options);
+      fmt::print("{}", eval::comparison_markdown(comparison));
       return 0;
     }
     if (*track_cmd) {

@@ -94,18 +94,19 @@ void check_same_tracks(const Report& base, const Report& other, const std::strin
 
 }  // namespace
 
-Comparison compare_reports(const std::string& base_path, const std::string& other_path,
-                           const std::string& method, const BootstrapOptions& options) {
-  const Report base = read_report(base_path, method);
-  const Report other = read_report(other_path, method);
-  Comparison c{method, base.path, other.path, {}, {}, options};
+Comparison compare_reports(const std::string& base_path, const std::string& base_method,
+                           const std::string& other_path, const std::string& other_method,
+                           const BootstrapOptions& options) {
+  const Report base = read_report(base_path, base_method);
+  const Report other = read_report(other_path, other_method);
+  Comparison c{base_method, other_method, base.path, other.path, {}, {}, options};
   for (const auto& category : base.categories) {
     if (!base.tracks.count(category) || !other.tracks.count(category)) continue;
     check_same_tracks(base, other, category);
     c.categories.push_back(category);
   }
-  core::check(!c.categories.empty(), "{} and {}: no category with \"{}\" tracks in both", base.path,
-              other.path, method);
+  core::check(!c.categories.empty(), "{} and {}: no category with tracks of \"{}\" and \"{}\"",
+              base.path, other.path, base_method, other_method);
   const std::pair<const char*, int64_t TrackCounts::*> metrics[] = {
       {"5°5cm", &TrackCounts::within_5deg_5cm}, {"IoU25", &TrackCounts::iou25}};
   auto add_rows = [&](const std::string& title, const std::vector<std::string>& categories) {
@@ -129,10 +130,11 @@ Comparison compare_reports(const std::string& base_path, const std::string& othe
 
 std::string comparison_markdown(const Comparison& c) {
   std::string s = fmt::format(
-      "Paired comparison of \"{}\", tracks matched by scene and instance.\nbase: {}\nnew:  "
-      "{}\n{:.0f} % intervals of new - base from {} paired resamples of the tracks, drawn within "
-      "each category; \"yes\": the interval excludes 0.\n\n",
-      c.method, c.base_path, c.other_path, 100 * c.options.level, c.options.resamples);
+      "Paired comparison, tracks matched by scene and instance.\nbase: \"{}\" in {}\nnew:  "
+      "\"{}\" in {}\n{:.0f} % intervals of new - base from {} paired resamples of the tracks, "
+      "drawn within each category; \"yes\": the interval excludes 0.\n\n",
+      c.base_method, c.base_path, c.other_method, c.other_path, 100 * c.options.level,
+      c.options.resamples);
   s += "| category | metric | tracks | base (%) | new (%) | new - base (points) | resolved |\n";
   s += "|---|---|---|---|---|---|---|\n";
   for (const auto& r : c.rows) {

@@ -1,9 +1,9 @@
 #pragma once
-// `sixpack compare`: two evaluations of the same sequences (two models, or two tracker settings)
-// compared track by track. The difference of their pooled 5°5cm and IoU25 gets a paired
-// bootstrap interval (eval/bootstrap.h): each track is drawn with its own counterpart, so the
-// spread between easy and hard tracks, which both runs share, drops out. This resolves smaller
-// differences than comparing the two reports' own intervals.
+// `sixpack compare`: two evaluations of the same sequences (two models, two tracker settings, or
+// two methods of one report) compared track by track. The difference of their pooled 5°5cm and
+// IoU25 gets a paired bootstrap interval (eval/bootstrap.h): each track is drawn with its own
+// counterpart, so the spread between easy and hard tracks, which both runs share, drops out. This
+// resolves smaller differences than comparing the two reports' own intervals.
 #include <string>
 #include <vector>
 
@@ -22,17 +22,19 @@ struct ComparisonRow {
 };
 
 struct Comparison {
-  std::string method, base_path, other_path;
+  std::string base_method, other_method, base_path, other_path;
   std::vector<std::string> categories;  // evaluated by both, in the reports' order
   std::vector<ComparisonRow> rows;      // per category, then overall
   BootstrapOptions options;
 };
 
-// Reads two report.json files (or run directories holding one). Tracks are matched by category,
-// scene and instance over the categories both evaluated; a category whose tracks or frame counts
-// differ between the two, a missing method or no shared category is a core::Error naming the file.
-Comparison compare_reports(const std::string& base, const std::string& other,
-                           const std::string& method, const BootstrapOptions& options);
+// Reads the tracks of base_method in `base` and of other_method in `other`: report.json files,
+// run directories holding one, or the same file twice. Tracks are matched by category, scene and
+// instance over the categories both have; a category whose tracks or frame counts differ between
+// the two, a missing method or no shared category is a core::Error naming the file.
+Comparison compare_reports(const std::string& base, const std::string& base_method,
+                           const std::string& other, const std::string& other_method,
+                           const BootstrapOptions& options);
 
 // Markdown: one table row per category and metric, overall last.
 std::string comparison_markdown(const Comparison& comparison);

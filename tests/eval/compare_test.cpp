@@ -44,7 +44,7 @@ TEST_F(Compare, PairsTracksBySceneAndInstanceAndResolvesAUniformGain) {
   // paired resample differs by exactly +20; the new report lists its tracks in another order.
   const auto base = write_report(path("a.json"), {{1, 3, 10, 0, 10}, {2, 3, 10, 60, 5}});
   const auto other = write_report(path("b.json"), {{2, 3, 10, 80, 5}, {1, 3, 10, 20, 10}});
-  const Comparison c = compare_reports(base, other, "ours", {});
+  const Comparison c = compare_reports(base, "ours", other, "ours", {});
   ASSERT_EQ(c.categories, std::vector<std::string>{"camera"});
   ASSERT_EQ(c.rows.size(), 4u);  // camera, overall x 5°5cm, IoU25
   const ComparisonRow& r = c.rows[0];
@@ -71,11 +71,31 @@ TEST_F(Compare, OppositeChangesAreNotResolved) {
   // (the second twice), 0 and +100.
   const auto base = write_report(path("a.json"), {{1, 3, 10, 0, 0}, {2, 3, 10, 100, 0}});
   const auto other = write_report(path("b.json"), {{1, 3, 10, 100, 0}, {2, 3, 10, 0, 0}});
-  const ComparisonRow r = compare_reports(base, other, "ours", {}).rows[0];
+  const ComparisonRow r = compare_reports(base, "ours", other, "ours", {}).rows[0];
   EXPECT_DOUBLE_EQ(r.other - r.base, 0.0);
   EXPECT_DOUBLE_EQ(r.difference.low, -100.0);
   EXPECT_DOUBLE_EQ(r.difference.high, 100.0);
   EXPECT_FALSE(r.resolved());
+}
+
+TEST_F(Compare, TwoMethodsOfOneReport) {
+  nlohmann::json j = {{"categories", {"mug"}}};
+  for (const auto& [name, percent] : {std::pair{"ICP", 25.0}, std::pair{"ours", 75.0}}) {
+    j["methods"].push_back({{"name", name},
+                            {"tracks",
+                             {{{"scene", 1},
+                               {"instance_id", 6},
+                               {"category", "mug"},
+                               {"frames", 4},
+                               {"5deg5cm", percent},
+                               {"frames_iou25", 4}}}}});
+  }
+  core::write_text_atomic(path("report.json"), j.dump());
+  const Comparison c = compare_reports(dir.string(), "ICP", dir.string(), "ours", {});
+  EXPECT_DOUBLE_EQ(c.rows[0].base, 25.0);
+  EXPECT_DOUBLE_EQ(c.rows[0].other, 75.0);
+  EXPECT_DOUBLE_EQ(c.rows[0].difference.low, 50.0);
+  EXPECT_NE(comparison_markdown(c).find("base: \"ICP\" in "), std::string::npos);
 }
 
 TEST_F(Compare, OtherSequencesMethodsOrFilesAreErrorsNamingTheFile) {
@@ -85,7 +105,7 @@ TEST_F(Compare, OtherSequencesMethodsOrFilesAreErrorsNamingTheFile) {
   core::write_text_atomic(path("bad.json"), "{ not json");
   const auto message = [&](const std::string& a, const std::string& b, const char* method) {
     try {
-      compare_reports(a, b, method, {});
+      compare_reports(a, method, b, method, {});
     } catch (const core::Error& e) {
       return std::string(e.what());
     }
