@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench"  # report directory name under run.root
-  root: "runs/s7"  # folder holding run directories
+  root: "runs/s8"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -58,3 +58,5 @@ icp:
   points: 2000  # points cropped from the search cube
 report:
   sample_frames: 3  # frames drawn per category
+  resamples: 2000  # bootstrap resamples of the tracks for confidence intervals (0: none)
+  confidence: 0.95  # level of the confidence intervals
