@@ -80,8 +80,7 @@ void check_same_tracks(const Report& base, const Report& other, const std::strin
     const auto [scene, instance] = key;
     const auto it = b.find(key);
     core::check(it != b.end(),
-                "{}: no {} track of scene {}, instance {} (it is in {}): not the "
-                "same sequences",
+                "{}: no {} track of scene {}, instance {} (it is in {}): not the same sequences",
                 other.path, category, scene, instance, base.path);
     core::check(it->second.frames == counts.frames,
                 "{}: the {} track of scene {}, instance {} has {} frames, {} in {}: not the same "
