@@ -16,11 +16,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// (scene, instance id) -> the track's frames and its 5°5cm and IoU25 frames.
+// A track's frames and its 5°5cm and IoU25 frames.
 struct TrackCounts {
   int64_t frames = 0, within_5deg_5cm = 0, iou25 = 0;
 };
-using TrackKey = std::tuple<int, int>;
+using TrackKey = std::tuple<int, int>;  // (scene, instance id)
 using CategoryTracks = std::map<TrackKey, TrackCounts>;
 
 struct Report {

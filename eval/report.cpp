@@ -141,11 +141,9 @@ std::optional<IntervalCell> ours_over_icp(const EvalResults& r) {
     if (ours->by_category.count(category) && icp->by_category.count(category))
       shared.push_back(category);
   }
+  // Both methods track the same instances; ratio_interval checks that the tracks pair up.
   const auto a = stratified_hits(*ours, shared, &FrameMetrics::within_5deg_5cm);
   const auto b = stratified_hits(*icp, shared, &FrameMetrics::within_5deg_5cm);
-  for (size_t c = 0; c < shared.size(); ++c) {
-    if (a[c].size() != b[c].size()) return std::nullopt;  // not the same tracks
-  }
   return IntervalCell{pooled_percent(a) / pooled_percent(b), ratio_interval(a, b, r.intervals)};
 }
 
