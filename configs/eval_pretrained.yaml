@@ -1,5 +1,5 @@
 # The default benchmark (6 scenes x 300 frames at 640x480) with the committed models of
-# models/pretrained/: every category, and the no-anchor ablation for the mug.
+# models/pretrained/: every category, with the no-anchor ablation of each.
 # sixpack eval configs/eval_pretrained.yaml
 run:
   name: eval_pretrained
@@ -15,4 +15,9 @@ models:
   laptop: models/pretrained/laptop/weights.safetensors
   mug: models/pretrained/mug/weights.safetensors
 no_anchor:
+  bottle: models/pretrained/bottle_noanchor/weights.safetensors
+  bowl: models/pretrained/bowl_noanchor/weights.safetensors
+  camera: models/pretrained/camera_noanchor/weights.safetensors
+  can: models/pretrained/can_noanchor/weights.safetensors
+  laptop: models/pretrained/laptop_noanchor/weights.safetensors
   mug: models/pretrained/mug_noanchor/weights.safetensors
