@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench12"  # report directory name under run.root
-  root: "runs/s8"  # folder holding run directories
+  root: "runs/s9"  # folder holding run directories
 sequences:
   root: "datasets/sequences_12"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -24,11 +24,11 @@ models:
   laptop: "models/pretrained/laptop/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   mug: "models/pretrained/mug/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
 no_anchor:
-  bottle: ""  # no-anchor ablation run dir or weights
-  bowl: ""  # no-anchor ablation run dir or weights
-  camera: ""  # no-anchor ablation run dir or weights
-  can: ""  # no-anchor ablation run dir or weights
-  laptop: ""  # no-anchor ablation run dir or weights
+  bottle: "models/pretrained/bottle_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  bowl: "models/pretrained/bowl_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  camera: "models/pretrained/camera_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  can: "models/pretrained/can_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  laptop: "models/pretrained/laptop_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
   mug: "models/pretrained/mug_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
 methods:
   icp: true  # Open3D point-to-plane ICP baseline
@@ -57,6 +57,6 @@ icp:
   voxel: 0.004  # downsampling voxel, metres
   points: 2000  # points cropped from the search cube
 report:
-  sample_frames: 0  # frames drawn per category
+  sample_frames: 3  # frames drawn per category
   resamples: 2000  # bootstrap resamples of the tracks for confidence intervals (0: none)
   confidence: 0.95  # level of the confidence intervals
