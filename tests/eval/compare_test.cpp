@@ -21,9 +21,9 @@ struct Track {
   int frames_iou25;
 };
 
-// A report.json with one method "ours" whose tracks are all cameras.
-std::string write_report(const std::string& path, const std::vector<Track>& tracks) {
-  nlohmann::json method = {{"name", "ours"}, {"tracks", nlohmann::json::array()}};
+// One method of a report.json whose tracks are all cameras.
+nlohmann::json method_json(const std::string& name, const std::vector<Track>& tracks) {
+  nlohmann::json method = {{"name", name}, {"tracks", nlohmann::json::array()}};
   for (const auto& t : tracks) {
     method["tracks"].push_back({{"scene", t.scene},
                                 {"instance_id", t.instance},
@@ -32,9 +32,18 @@ std::string write_report(const std::string& path, const std::vector<Track>& trac
                                 {"5deg5cm", t.percent_5deg_5cm},
                                 {"frames_iou25", t.frames_iou25}});
   }
-  const nlohmann::json j = {{"categories", {"camera"}}, {"methods", {method}}};
+  return method;
+}
+
+// A report.json with these methods.
+std::string write_methods(const std::string& path, const std::vector<nlohmann::json>& methods) {
+  const nlohmann::json j = {{"categories", {"camera"}}, {"methods", methods}};
   core::write_text_atomic(path, j.dump());
   return path;
+}
+// A report.json with one method, "ours".
+std::string write_report(const std::string& path, const std::vector<Track>& tracks) {
+  return write_methods(path, {method_json("ours", tracks)});
 }
 
 using Compare = testing::TempDirTest;
@@ -79,18 +88,8 @@ TEST_F(Compare, OppositeChangesAreNotResolved) {
 }
 
 TEST_F(Compare, TwoMethodsOfOneReport) {
-  nlohmann::json j = {{"categories", {"mug"}}};
-  for (const auto& [name, percent] : {std::pair{"ICP", 25.0}, std::pair{"ours", 75.0}}) {
-    j["methods"].push_back({{"name", name},
-                            {"tracks",
-                             {{{"scene", 1},
-                               {"instance_id", 6},
-                               {"category", "mug"},
-                               {"frames", 4},
-                               {"5deg5cm", percent},
-                               {"frames_iou25", 4}}}}});
-  }
-  core::write_text_atomic(path("report.json"), j.dump());
+  write_methods(path("report.json"),
+                {method_json("ICP", {{1, 6, 4, 25, 4}}), method_json("ours", {{1, 6, 4, 75, 4}})});
   const Comparison c = compare_reports(dir.string(), "ICP", dir.string(), "ours", {});
   EXPECT_DOUBLE_EQ(c.rows[0].base, 25.0);
   EXPECT_DOUBLE_EQ(c.rows[0].other, 75.0);
