@@ -110,7 +110,7 @@ Var<T> binary(const char* op, const Var<T>& a, const Var<T>& b, Forward f, Deriv
 // out = f(X); backward dx += g * d(X, Y).
 template <typename T, typename Forward, typename Deriv>
 Var<T> unary(const char* op, const Var<T>& x, Forward f, Deriv d) {
-  Tensor<T> out(x.shape());
+  auto out = Tensor<T>::uninitialized(x.shape());
   out.array() = f(x.value().array());
   return make_result<T>(op, std::move(out), {x}, [d](Node<T>& n) {
     Node<T>& nx = *n.inputs[0];
@@ -228,13 +228,15 @@ Var<T> relu(const Var<T>& x) {
       [](const auto& v, const auto&) { return (v > T(0)).template cast<T>(); });
 }
 
-// d leaky_relu(x) = x > 0 ? 1 : slope
+// d leaky_relu(x) = x > 0 ? 1 : slope. Written without select, which Eigen evaluates with a
+// branch per element (unvectorised and mispredicted on signs that vary); both forms are exact:
+// one of the two terms is always zero.
 template <typename T>
 Var<T> leaky_relu(const Var<T>& x, T slope) {
   return unary(
-      "leaky_relu", x, [slope](const auto& v) { return (v > T(0)).select(v, v * slope); },
+      "leaky_relu", x, [slope](const auto& v) { return v.max(T(0)) + slope * v.min(T(0)); },
       [slope](const auto& v, const auto&) {
-        return (v > T(0)).select(T(1), constant_like(v, slope));
+        return (v > T(0)).template cast<T>() + slope * (v <= T(0)).template cast<T>();
       });
 }
 

@@ -65,7 +65,11 @@ void im2col(const ConvGeometry& g, std::conditional_t<kAdjoint, T*, const T*> x,
             for (int64_t ox = ox_lo; ox < ox_hi; ++ox) x[row + ox * g.stride] += col[ox];
           } else {
             std::fill_n(col, ox_lo, T(0));
-            for (int64_t ox = ox_lo; ox < ox_hi; ++ox) col[ox] = x[row + ox * g.stride];
+            if (g.stride == 1) {  // a contiguous run: copied as a block
+              std::copy(x + row + ox_lo, x + row + ox_hi, col + ox_lo);
+            } else {
+              for (int64_t ox = ox_lo; ox < ox_hi; ++ox) col[ox] = x[row + ox * g.stride];
+            }
             std::fill(col + ox_hi, col + g.w_out, T(0));
           }
         }
@@ -91,14 +95,14 @@ Var<T> conv2d(const Var<T>& x, const Var<T>& w, const Var<T>& b, int stride, int
   const ConvGeometry g = conv_geometry(x.shape(), w.shape(), stride, padding);
 
   // The column matrices of all images, kept for dW (empty when the image is its own column).
-  auto cols =
-      std::make_shared<Tensor<T>>(g.identity() ? Shape{} : Shape{g.batch, g.rows(), g.cols()});
+  auto cols = std::make_shared<Tensor<T>>(
+      Tensor<T>::uninitialized(g.identity() ? Shape{} : Shape{g.batch, g.rows(), g.cols()}));
   const auto col_matrix = [g, cols](const Tensor<T>& xv, int64_t i) {
     const T* p = g.identity() ? xv.data() + i * g.image() : cols->data() + i * g.rows() * g.cols();
     return ConstMatrixMap<T>(p, g.rows(), g.cols());
   };
   const auto wm = w.value().matrix(g.c_out, g.rows());
-  Tensor<T> out({g.batch, g.c_out, g.h_out, g.w_out});
+  auto out = Tensor<T>::uninitialized({g.batch, g.c_out, g.h_out, g.w_out});
   for (int64_t i = 0; i < g.batch; ++i) {
     if (!g.identity()) {
       im2col<false, T>(g, x.value().data() + i * g.image(), cols->data() + i * g.rows() * g.cols());

@@ -79,7 +79,7 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
                   (d == 2 || a.size(0) == b.size(0)),
               "matmul: cannot multiply {} by {}", shape_string(a.shape()), shape_string(b.shape()));
   const int64_t batch = d == 3 ? a.size(0) : 1, m = a.size(-2), k = a.size(-1), n = b.size(-1);
-  Tensor<T> out(d == 3 ? Shape{batch, m, n} : Shape{m, n});
+  auto out = Tensor<T>::uninitialized(d == 3 ? Shape{batch, m, n} : Shape{m, n});
   for (int64_t i = 0; i < batch; ++i) {
     block(out, i * m * n, m, n).noalias() =
         block(a.value(), i * m * k, m, k) * block(b.value(), i * k * n, k, n);
@@ -111,7 +111,7 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
   const bool has_bias = b.defined();
   core::check(!has_bias || b.shape() == Shape{w.size(0)}, "linear: bias {} for weight {}",
               has_bias ? shape_string(b.shape()) : "", shape_string(w.shape()));
-  Tensor<T> out({x.size(0), w.size(0)});
+  auto out = Tensor<T>::uninitialized({x.size(0), w.size(0)});
   auto y = out.matrix();
   y.noalias() = x.value().matrix() * w.value().matrix().transpose();
   if (has_bias) y.rowwise() += b.value().array().matrix().transpose();
@@ -142,7 +142,7 @@ Var<T> cdist(const Var<T>& a, const Var<T>& b) {
               shape_string(b.shape()));
   const auto pa = a.value().matrix();
   const auto pb = b.value().matrix();
-  Tensor<T> out({a.size(0), b.size(0)});
+  auto out = Tensor<T>::uninitialized({a.size(0), b.size(0)});
   auto dist = out.matrix();
   for (int64_t i = 0; i < pa.rows(); ++i) {
     dist.row(i) = (pb.rowwise() - pa.row(i)).rowwise().norm().transpose();

@@ -57,7 +57,7 @@ Var<T> reduce(const char* op, const Var<T>& x, int axis, bool keepdim, Forward f
 template <typename T, typename Forward, typename Backward>
 Var<T> per_lane(const char* op, const Var<T>& x, int axis, Forward forward, Backward backward) {
   const AxisView v(x.shape(), detail::normalize_axis(op, axis, x.shape()));
-  Tensor<T> out(x.shape());
+  auto out = Tensor<T>::uninitialized(x.shape());
   for (int64_t b = 0; b < v.blocks(); ++b) {
     forward(lanes(x.value().data(), v, b), lanes(out.data(), v, b));
   }

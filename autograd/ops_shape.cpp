@@ -27,7 +27,7 @@ Tensor<T> permuted(const Tensor<T>& x, const std::vector<int>& axes) {
     shape[i] = x.shape()[axes[i]];
     stride[i] = x_stride[axes[i]];
   }
-  Tensor<T> out(shape);
+  auto out = Tensor<T>::uninitialized(shape);
   std::vector<int64_t> index(n, 0);
   int64_t off = 0;  // offset in x of out's current index, updated incrementally
   for (int64_t k = 0; k < out.numel(); ++k) {
@@ -73,7 +73,7 @@ Var<T> gather(const char* op, const Var<T>& x, int axis, std::vector<int64_t> in
   const int64_t k = static_cast<int64_t>(index.size());
   Shape shape = x.shape();
   shape[a] = k;
-  Tensor<T> out(shape);
+  auto out = Tensor<T>::uninitialized(shape);
   const T* src = x.value().data();
   for (int64_t o = 0; o < v.outer; ++o) {
     for (int64_t j = 0; j < k; ++j) {
@@ -154,7 +154,7 @@ Var<T> concat(const std::vector<Var<T>>& xs, int axis) {
     sizes.push_back(v.n * v.inner);
   }
   const int64_t outer = AxisView(shape, a).outer;
-  Tensor<T> out(shape);
+  auto out = Tensor<T>::uninitialized(shape);
   T* dst = out.data();
   for (int64_t o = 0; o < outer; ++o) {
     for (size_t i = 0; i < xs.size(); dst += sizes[i], ++i) {

@@ -32,6 +32,15 @@ Tensor<T>::Tensor(Shape shape, T fill) : shape_(std::move(shape)) {
 }
 
 template <typename T>
+Tensor<T> Tensor<T>::uninitialized(const Shape& shape) {
+  check_rank(shape);
+  Tensor<T> t;
+  t.data_.resize(static_cast<size_t>(shape_numel(shape)));
+  t.shape_ = shape;
+  return t;
+}
+
+template <typename T>
 Tensor<T>::Tensor(Shape shape, std::vector<T> values)
     : shape_(std::move(shape)), data_(values.begin(), values.end()) {
   check_rank(shape_);

@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sixpack::core {
@@ -28,6 +29,16 @@ struct AlignedAllocator {
   explicit AlignedAllocator(const AlignedAllocator<U>& /*other*/) {}
   T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
   void deallocate(T* p, size_t /*n*/) { ::operator delete(p, kAlignment); }
+  // Default-initialises (leaves scalars unset) where std::vector would zero them, so that
+  // Tensor::uninitialized skips a pass over memory that is about to be overwritten.
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   bool operator==(const AlignedAllocator& /*other*/) const { return true; }
 };
 
@@ -44,6 +55,8 @@ class Tensor {
   Tensor() = default;
   explicit Tensor(Shape shape, T fill = T(0));
   Tensor(Shape shape, std::vector<T> values);  // values.size() must equal the shape's numel
+  // Storage left unset: only for results that are written in full before anything reads them.
+  static Tensor uninitialized(const Shape& shape);
 
   const Shape& shape() const { return shape_; }
   int dim() const { return static_cast<int>(shape_.size()); }

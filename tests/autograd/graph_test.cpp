@@ -153,6 +153,16 @@ TEST(Ops, ForwardValues) {
   EXPECT_EQ(permute(constant(q), {2, 0, 1}).value().at({3, 1, 2}), q.at({1, 2, 3}));
 }
 
+TEST(Ops, LeakyReluValuesAndSlopes) {
+  const double slope = 0.1;
+  const std::vector<double> x = {-2, -0.5, 0, 1.5};
+  V v = parameter(t({4}, x));
+  const V y = leaky_relu(v, slope);
+  EXPECT_EQ(y.value().values(), (std::vector<double>{x[0] * slope, x[1] * slope, 0, 1.5}));
+  backward(sum(y));
+  EXPECT_EQ(v.grad().values(), (std::vector<double>{slope, slope, slope, 1}));
+}
+
 TEST(Ops, SoftmaxIsNormalisedAndStable) {
   const V x = constant(t({2, 3}, {1000, 1001, 1002, -5, 0, 5}));
   const Tensor<double> s = softmax(x, -1).value(), ls = log_softmax(x, -1).value();
