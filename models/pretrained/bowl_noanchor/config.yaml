@@ -1,7 +1,7 @@
-seed: 1  # master seed: instances, pairs, weights, order
+seed: 4  # master seed: instances, pairs, weights, order
 run:
-  name: "bowl_c1"  # run directory name under run.root
-  root: "runs/s9/na"  # folder holding run directories
+  name: "bowl_c4"  # run directory name under run.root
+  root: "runs/s10/na"  # folder holding run directories
 data:
   category: "bowl"  # category trained
   instances:
@@ -34,7 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: ""  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  init: "runs/s10/na/bowl_c3/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
@@ -47,9 +47,9 @@ loss:
   theta_scale: 0.01  # scale of rho's angle (symmetric classes)
 optim:
   name: "adam"  # optimiser
-  lr: 0.001  # learning rate
+  lr: 0.0005  # learning rate
   schedule: "cosine"  # learning rate over the run: constant, or a cosine from optim.lr to optim.lr_min
-  lr_min: 5e-05  # learning rate at the last step of a cosine schedule
+  lr_min: 2e-05  # learning rate at the last step of a cosine schedule
   momentum: 0.9  # SGD momentum
   weight_decay: 0.0  # L2 weight decay
   accumulate: 2  # pairs whose gradients make one step
