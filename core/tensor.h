@@ -30,14 +30,11 @@ struct AlignedAllocator {
   T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlignment)); }
   void deallocate(T* p, size_t /*n*/) { ::operator delete(p, kAlignment); }
   // Default-initialises (leaves scalars unset) where std::vector would zero them, so that
-  // Tensor::uninitialized skips a pass over memory that is about to be overwritten.
+  // Tensor::uninitialized skips a pass over memory that is about to be overwritten. Construction
+  // with arguments (fills, copies) falls back to std::allocator_traits' own placement new.
   template <typename U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
-  }
-  template <typename U, typename... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
   }
   bool operator==(const AlignedAllocator& /*other*/) const { return true; }
 };
