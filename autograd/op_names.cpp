@@ -14,7 +14,7 @@ const std::vector<const char*>& op_names() {
       "reshape", "transpose", "permute", "concat", "slice", "index_select",
       // linear algebra, geometry and images
       "matmul", "linear", "cdist", "det3", "svd3", "kabsch_rotation", "conv2d",
-      "upsample_bilinear"};
+      "upsample_bilinear_at"};
   return kNames;
 }
 

@@ -129,10 +129,11 @@ Var<T> kabsch_rotation(const Var<T>& h);
 // H' = (H + 2 padding - k) / stride + 1.
 template <typename T>
 Var<T> conv2d(const Var<T>& x, const Var<T>& w, const Var<T>& b, int stride, int padding);
-// Bilinear upsampling by an integer factor, PyTorch's align_corners=false: [B, C, H, W] -> [B, C,
-// fH, fW].
+// Bilinear upsampling by an integer factor (PyTorch's align_corners=false), evaluated only at
+// the given pixels of the upsampled plane, points first: x: [C, H, W], pixels: N indices into
+// [fH, fW] -> [N, C]. A dense upsampling would compute all C fH fW values to use N C of them.
 template <typename T>
-Var<T> upsample_bilinear(const Var<T>& x, int factor);
+Var<T> upsample_bilinear_at(const Var<T>& x, int factor, const std::vector<int64_t>& pixels);
 
 // ---- operators ------------------------------------------------------------------------------
 template <typename T>

@@ -1,5 +1,6 @@
-// Image ops: conv2d (im2col + GEMM) and bilinear upsampling.
+// Image ops: conv2d (im2col + GEMM) and bilinear upsampling sampled at given pixels.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <type_traits>
@@ -160,54 +161,74 @@ std::vector<Tap> bilinear_taps(int64_t n, int factor) {
   return taps;
 }
 
-// Calls visit(out_index, in_index, weight) for the 4 taps of every output pixel of one plane.
-template <typename Visit>
-void for_each_bilinear_tap(const std::vector<Tap>& ty, const std::vector<Tap>& tx, int64_t w_in,
-                           Visit&& visit) {
-  int64_t o = 0;
-  for (const Tap& y : ty) {
-    for (const Tap& x : tx) {
-      visit(o, y.i0 * w_in + x.i0, (1 - y.w1) * (1 - x.w1));
-      visit(o, y.i0 * w_in + x.i1, (1 - y.w1) * x.w1);
-      visit(o, y.i1 * w_in + x.i0, y.w1 * (1 - x.w1));
-      visit(o, y.i1 * w_in + x.i1, y.w1 * x.w1);
-      ++o;
-    }
-  }
+// The 4 source taps (in_index, weight) of the output pixel with taps y, x; w_in: input width.
+std::array<std::pair<int64_t, double>, 4> pixel_taps(const Tap& y, const Tap& x, int64_t w_in) {
+  return {{{y.i0 * w_in + x.i0, (1 - y.w1) * (1 - x.w1)},
+           {y.i0 * w_in + x.i1, (1 - y.w1) * x.w1},
+           {y.i1 * w_in + x.i0, y.w1 * (1 - x.w1)},
+           {y.i1 * w_in + x.i1, y.w1 * x.w1}}};
 }
 
 }  // namespace
 
-// x: [B, C, H, W] -> y: [B, C, f H, f W], y[o] = sum over taps w * x[i]; dx[i] += w * g[o].
+// x: [C, H, W], pixels: N indices into the upsampled [f H, f W] plane -> y: [N, C],
+// y[n, c] = sum over pixel n's taps of w x[c, i]; dx[c, i] += w g[n, c].
 template <typename T>
-Var<T> upsample_bilinear(const Var<T>& x, int factor) {
-  core::check(x.dim() == 4 && factor >= 1,
-              "upsample_bilinear: expected [B, C, H, W] and factor >= 1, got {} and {}",
+Var<T> upsample_bilinear_at(const Var<T>& x, int factor, const std::vector<int64_t>& pixels) {
+  core::check(x.dim() == 3 && factor >= 1,
+              "upsample_bilinear_at: expected [C, H, W] and factor >= 1, got {} and {}",
               shape_string(x.shape()), factor);
-  const int64_t planes = x.size(0) * x.size(1), h = x.size(2), w = x.size(3);
-  const auto ty = bilinear_taps(h, factor), tx = bilinear_taps(w, factor);
-  const int64_t in_plane = h * w, out_plane = in_plane * factor * factor;
-  Tensor<T> out({x.size(0), x.size(1), h * factor, w * factor});
-  for (int64_t p = 0; p < planes; ++p) {
-    const T* in = x.value().data() + p * in_plane;
-    T* o = out.data() + p * out_plane;
-    for_each_bilinear_tap(ty, tx, w,
-                          [&](int64_t oi, int64_t ii, double wt) { o[oi] += T(wt) * in[ii]; });
+  const int64_t channels = x.size(0), h = x.size(1), w = x.size(2), wide = w * factor;
+  const int64_t in_plane = h * w, out_plane = h * factor * wide;
+  const auto n = static_cast<int64_t>(pixels.size());
+  for (int64_t p : pixels) {
+    core::check(p >= 0 && p < out_plane,
+                "upsample_bilinear_at: pixel {} outside the {}x{} upsampled plane", p, h * factor,
+                wide);
   }
-  return make_result<T>("upsample_bilinear", std::move(out), {x}, [=](Node<T>& node) {
-    Tensor<T>& dx = node.inputs[0]->grad_buffer();
-    for (int64_t p = 0; p < planes; ++p) {
-      const T* g = node.grad.data() + p * out_plane;
-      T* d = dx.data() + p * in_plane;
-      for_each_bilinear_tap(ty, tx, w,
-                            [&](int64_t oi, int64_t ii, double wt) { d[ii] += T(wt) * g[oi]; });
+  const auto ty = bilinear_taps(h, factor), tx = bilinear_taps(w, factor);
+  const auto taps_of = [=](int64_t p) {
+    return pixel_taps(ty[static_cast<size_t>(p / wide)], tx[static_cast<size_t>(p % wide)], w);
+  };
+  auto out = Tensor<T>::uninitialized({n, channels});
+  for (int64_t i = 0; i < n; ++i) {
+    const auto taps = taps_of(pixels[static_cast<size_t>(i)]);
+    for (int64_t c = 0; c < channels; ++c) {
+      const T* in = x.value().data() + c * in_plane;
+      T sum = 0;
+      for (const auto& [source, weight] : taps) sum += T(weight) * in[source];
+      out.data()[i * channels + c] = sum;
     }
-  });
+  }
+  // Backward visits the sampled pixels in raster order, duplicates summed first: the same sums in
+  // the same order as the backward of a dense upsampling followed by a gather.
+  std::vector<int64_t> raster = pixels;
+  std::sort(raster.begin(), raster.end());
+  raster.erase(std::unique(raster.begin(), raster.end()), raster.end());
+  return make_result<T>(
+      "upsample_bilinear_at", std::move(out), {x},
+      [=, pixels = pixels, raster = std::move(raster)](Node<T>& node) {
+        Tensor<T> dense({channels, out_plane});  // g scattered onto the upsampled planes
+        const T* g = std::as_const(node.grad).data();
+        for (int64_t i = 0; i < n; ++i) {
+          for (int64_t c = 0; c < channels; ++c) {
+            dense.data()[c * out_plane + pixels[static_cast<size_t>(i)]] += g[i * channels + c];
+          }
+        }
+        T* dx = node.inputs[0]->grad_buffer().data();
+        for (int64_t c = 0; c < channels; ++c) {
+          for (int64_t p : raster) {
+            const T gp = dense.data()[c * out_plane + p];
+            for (const auto& [source, weight] : taps_of(p))
+              dx[c * in_plane + source] += T(weight) * gp;
+          }
+        }
+      });
 }
 
 #define SIXPACK_INSTANTIATE(T)                                                   \
   template Var<T> conv2d(const Var<T>&, const Var<T>&, const Var<T>&, int, int); \
-  template Var<T> upsample_bilinear(const Var<T>&, int);
+  template Var<T> upsample_bilinear_at(const Var<T>&, int, const std::vector<int64_t>&);
 
 SIXPACK_INSTANTIATE(float)
 SIXPACK_INSTANTIATE(double)

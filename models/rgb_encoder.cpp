@@ -41,17 +41,14 @@ Var<T> rgb_point_features(const ParameterLookup<T>& params, const NetConfig& con
   core::check(rgb.shape() == core::Shape{3, s, s},
               "rgb encoder: crop of shape {}, expected [3, {}, {}]",
               core::shape_string(rgb.shape()), s, s);
-  for (int64_t p : pixel_index) {
-    core::check(p >= 0 && p < s * s, "rgb encoder: pixel index {} outside the {}x{} crop", p, s, s);
-  }
   Var<T> x = autograd::constant(rgb.reshaped({1, 3, s, s}));
   for (size_t i = 0; i < kStages.size(); ++i) {
     x = autograd::relu(apply_conv(params, conv_name(i), x, kStages[i].stride, 1));
   }
-  x = autograd::upsample_bilinear(apply_conv(params, "rgb.project", x, 1, 0), kUpsample);
-  // [1, F, S, S] -> [F, S*S]; gather the points' pixels, then points first.
-  x = autograd::reshape(x, {config.rgb_features, s * s});
-  return autograd::transpose(autograd::index_select(x, 1, pixel_index));
+  // [1, F, S/4, S/4] -> [F, S/4, S/4], upsampled to the crop at the points' pixels only: [N, F].
+  x = autograd::reshape(apply_conv(params, "rgb.project", x, 1, 0),
+                        {config.rgb_features, s / kUpsample, s / kUpsample});
+  return autograd::upsample_bilinear_at(x, kUpsample, pixel_index);
 }
 
 template void add_rgb_encoder(autograd::ParameterStore<float>&, const NetConfig&, std::mt19937_64&);

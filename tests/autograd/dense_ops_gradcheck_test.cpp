@@ -292,24 +292,41 @@ TEST(DenseOps, Conv2dShapeErrorNamesTheOp) {
   }
 }
 
-// ---- upsample_bilinear ------------------------------------------------------------------------
+// ---- upsample_bilinear_at ---------------------------------------------------------------------
 
-TEST(DenseOps, UpsampleBilinearHandComputed) {
+TEST(DenseOps, UpsampleBilinearAtHandComputed) {
   // Per axis, align_corners=false with factor 2: out0 = x0, out1 = 0.75 x0 + 0.25 x1,
-  // out2 = 0.25 x0 + 0.75 x1, out3 = x1 (source index clamped at both ends).
-  const Tensor<double> x({1, 1, 2, 2}, {1, 2, 3, 4});
-  const Tensor<double> y = upsample_bilinear(constant(x), 2).value();
-  const std::vector<double> expected = {1,   1.25, 1.75, 2,   1.5, 1.75, 2.25, 2.5,
-                                        2.5, 2.75, 3.25, 3.5, 3,   3.25, 3.75, 4};
-  ASSERT_EQ(y.shape(), (Shape{1, 1, 4, 4}));
-  for (int64_t i = 0; i < 16; ++i) EXPECT_DOUBLE_EQ(y[i], expected[i]) << i;
+  // out2 = 0.25 x0 + 0.75 x1, out3 = x1 (source index clamped at both ends). Channel 1 is
+  // channel 0 times 10.
+  const Tensor<double> x({2, 2, 2}, {1, 2, 3, 4, 10, 20, 30, 40});
+  const std::vector<double> plane = {1,   1.25, 1.75, 2,   1.5, 1.75, 2.25, 2.5,
+                                     2.5, 2.75, 3.25, 3.5, 3,   3.25, 3.75, 4};
+  const std::vector<int64_t> pixels = {15, 0, 5, 5, 9, 3};  // any order, repeats allowed
+  const Tensor<double> y = upsample_bilinear_at(constant(x), 2, pixels).value();
+  ASSERT_EQ(y.shape(), (Shape{6, 2}));
+  for (int64_t i = 0; i < 6; ++i) {
+    const double expected = plane[static_cast<size_t>(pixels[static_cast<size_t>(i)])];
+    EXPECT_DOUBLE_EQ(y.at({i, 0}), expected) << i;
+    EXPECT_DOUBLE_EQ(y.at({i, 1}), 10 * expected) << i;
+  }
 }
 
-TEST(DenseOps, UpsampleBilinearGradients) {
-  GRADCHECK_OP("upsample_bilinear", [](const Vars& v) { return upsample_bilinear(v[0], 2); },
-               {random_tensor({2, 2, 3, 4}, 1)});
-  GRADCHECK_OP("upsample_bilinear", [](const Vars& v) { return upsample_bilinear(v[0], 3); },
-               {random_tensor({1, 2, 2, 3}, 2)});
+TEST(DenseOps, UpsampleBilinearAtGradients) {
+  GRADCHECK_OP("upsample_bilinear_at",
+               [](const Vars& v) {
+                 return upsample_bilinear_at(v[0], 2, {0, 7, 7, 23, 12, 5});
+               },
+               {random_tensor({2, 3, 4}, 1)});
+  GRADCHECK_OP("upsample_bilinear_at",
+               [](const Vars& v) {
+                 return upsample_bilinear_at(v[0], 3, {53, 0, 20, 31});
+               },
+               {random_tensor({2, 2, 3}, 2)});
+}
+
+TEST(DenseOps, UpsampleBilinearAtPixelOutsideIsAnError) {
+  EXPECT_THROW(upsample_bilinear_at(constant(random_tensor({1, 2, 2}, 3)), 2, {16}), core::Error);
+  EXPECT_THROW(upsample_bilinear_at(constant(random_tensor({1, 2, 2}, 3)), 2, {-1}), core::Error);
 }
 
 // ---- float instantiation ----------------------------------------------------------------------
@@ -359,9 +376,11 @@ TEST(DenseOps, FloatMatchesDouble) {
   expect_float_matches_double(
       "conv2d", [](const auto& v) { return conv2d(v[0], v[1], v[2], 2, 1); },
       {random_tensor({2, 3, 7, 6}, 11), random_tensor({4, 3, 3, 3}, 12), random_tensor({4}, 13)});
-  expect_float_matches_double("upsample_bilinear",
-                              [](const auto& v) { return upsample_bilinear(v[0], 2); },
-                              {random_tensor({1, 2, 3, 4}, 14)});
+  expect_float_matches_double("upsample_bilinear_at",
+                              [](const auto& v) {
+                                return upsample_bilinear_at(v[0], 2, {0, 9, 9, 47});
+                              },
+                              {random_tensor({2, 3, 4}, 14)});
 }
 
 }  // namespace
