@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <type_traits>
 #include <utility>
 
@@ -200,27 +201,30 @@ Var<T> upsample_bilinear_at(const Var<T>& x, int factor, const std::vector<int64
       out.data()[i * channels + c] = sum;
     }
   }
-  // Backward visits the sampled pixels in raster order, duplicates summed first: the same sums in
-  // the same order as the backward of a dense upsampling followed by a gather.
-  std::vector<int64_t> raster = pixels;
-  std::sort(raster.begin(), raster.end());
-  raster.erase(std::unique(raster.begin(), raster.end()), raster.end());
+  // Backward walks the points stably sorted by pixel: each pixel's gradient row sums its points in
+  // point order, and pixels come in raster order. These are the same sums, in the same order, as
+  // the backward of a dense upsampling followed by a gather, without the dense planes.
+  std::vector<size_t> order(pixels.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return pixels[a] < pixels[b]; });
   return make_result<T>(
       "upsample_bilinear_at", std::move(out), {x},
-      [=, pixels = pixels, raster = std::move(raster)](Node<T>& node) {
-        Tensor<T> dense({channels, out_plane});  // g scattered onto the upsampled planes
+      [=, pixels = pixels, order = std::move(order)](Node<T>& node) {
         const T* g = std::as_const(node.grad).data();
-        for (int64_t i = 0; i < n; ++i) {
-          for (int64_t c = 0; c < channels; ++c) {
-            dense.data()[c * out_plane + pixels[static_cast<size_t>(i)]] += g[i * channels + c];
-          }
-        }
         T* dx = node.inputs[0]->grad_buffer().data();
-        for (int64_t c = 0; c < channels; ++c) {
-          for (int64_t p : raster) {
-            const T gp = dense.data()[c * out_plane + p];
-            for (const auto& [source, weight] : taps_of(p))
-              dx[c * in_plane + source] += T(weight) * gp;
+        std::vector<T> row(static_cast<size_t>(channels));  // one pixel's summed gradient
+        for (size_t i = 0; i < order.size();) {
+          const int64_t p = pixels[order[i]];
+          std::fill(row.begin(), row.end(), T(0));
+          for (; i < order.size() && pixels[order[i]] == p; ++i) {
+            const T* gi = g + static_cast<int64_t>(order[i]) * channels;
+            for (int64_t c = 0; c < channels; ++c) row[static_cast<size_t>(c)] += gi[c];
+          }
+          for (const auto& [source, weight] : taps_of(p)) {
+            for (int64_t c = 0; c < channels; ++c) {
+              dx[c * in_plane + source] += T(weight) * row[static_cast<size_t>(c)];
+            }
           }
         }
       });
