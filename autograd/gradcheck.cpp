@@ -14,10 +14,19 @@ namespace {
 
 using Grads = std::vector<Tensor<double>>;
 
+// Adds the op of `node` and of every node it was computed from to `ops`.
+void collect_ops(const Node<double>& node, std::set<const Node<double>*>& seen,
+                 std::set<std::string>& ops) {
+  if (!seen.insert(&node).second) return;
+  ops.insert(node.op);
+  for (const auto& input : node.inputs) collect_ops(*input, seen, ops);
+}
+
 // Runs f on fresh leaves holding `inputs` (their gradients pre-set to `initial` when given),
-// backpropagates `upstream` and returns the leaves' gradients.
+// backpropagates `upstream` and returns the leaves' gradients; `ops`, when given, receives the
+// ops of f's graph.
 Grads analytic_grads(const GradFunction& f, const Grads& inputs, const Tensor<double>& upstream,
-                     const Grads* initial) {
+                     const Grads* initial, std::set<std::string>* ops = nullptr) {
   std::vector<Var<double>> leaves;
   leaves.reserve(inputs.size());
   for (size_t i = 0; i < inputs.size(); ++i) {
@@ -27,6 +36,10 @@ Grads analytic_grads(const GradFunction& f, const Grads& inputs, const Tensor<do
   const Var<double> out = f(leaves);
   core::check(out.shape() == upstream.shape(), "gradcheck: f returned shape {}, before {}",
               core::shape_string(out.shape()), core::shape_string(upstream.shape()));
+  if (ops) {
+    std::set<const Node<double>*> seen;
+    collect_ops(*out.node(), seen, *ops);
+  }
   // An output that depends on no input has no graph: all gradients stay as they were.
   if (out.requires_grad()) backward(out, upstream);
   core::check(tape_size<double>() == 0, "gradcheck: {} nodes left on the tape after backward",
@@ -92,6 +105,7 @@ GradcheckResult compare_with_numeric(const GradFunction& f, const Grads& inputs,
       const double err =
           std::isfinite(a) ? std::abs(a - numeric) : std::numeric_limits<double>::infinity();
       result.max_abs_error = std::max(result.max_abs_error, err);
+      result.max_abs_numeric = std::max(result.max_abs_numeric, std::abs(numeric));
       if (!close(a, numeric, options) && failures++ == 0) {
         result.message = fmt::format("input {} element {}: analytic {:.10g}, numeric {:.10g}", i,
                                      index_string(inputs[i].shape(), k), a, numeric);
@@ -101,8 +115,13 @@ GradcheckResult compare_with_numeric(const GradFunction& f, const Grads& inputs,
   if (failures > 0) {
     result.message +=
         fmt::format(" ({} elements fail, max abs error {:.3g})", failures, result.max_abs_error);
+  } else if (result.max_abs_numeric < options.min_gradient) {
+    result.message = fmt::format(
+        "every numeric gradient is below {:.3g} (max {:.3g}): too small to tell a wrong analytic "
+        "gradient from a right one",
+        options.min_gradient, result.max_abs_numeric);
   }
-  result.ok = failures == 0;
+  result.ok = result.message.empty();
   return result;
 }
 
@@ -143,8 +162,10 @@ GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double
   clear_tape<double>();
   std::mt19937_64 rng(options.seed);
   const Tensor<double> upstream = random_from(evaluate(f, inputs).shape(), rng, -1.5, 1.5);
-  const Grads analytic = analytic_grads(f, inputs, upstream, nullptr);
+  std::set<std::string> ops;
+  const Grads analytic = analytic_grads(f, inputs, upstream, nullptr, &ops);
   GradcheckResult result = compare_with_numeric(f, inputs, upstream, analytic, options);
+  result.ops = std::move(ops);
   if (result.ok) result.message = check_accumulation(f, inputs, upstream, analytic, rng);
   result.ok = result.message.empty();
   return result;

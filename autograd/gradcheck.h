@@ -3,6 +3,7 @@
 // gradcheck tests.
 #include <cstdint>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -13,12 +14,17 @@ namespace sixpack::autograd {
 struct GradcheckOptions {
   double eps = 1e-6, atol = 1e-5, rtol = 1e-3;
   uint64_t seed = 0;
+  // The check fails when every numeric gradient is below this: with gradients that small, atol
+  // passes any analytic gradient, zero included. 0 where a zero gradient is what is expected.
+  double min_gradient = 1e-4;
 };
 
 struct GradcheckResult {
   bool ok = false;
   std::string message;
   double max_abs_error = 0;
+  double max_abs_numeric = 0;
+  std::set<std::string> ops;  // the op of every node in f's graph, so a check can name its op
 };
 
 using GradFunction = std::function<Var<double>(const std::vector<Var<double>>&)>;
@@ -27,7 +33,8 @@ using GradFunction = std::function<Var<double>(const std::vector<Var<double>>&)>
 // upstream gradient (seeded, not all ones) is used. Also proves accumulation (a pre-seeded
 // gradient is added to, not overwritten) and repeatability (backward twice, by re-running f,
 // gives the same gradients). `message` names the input, the element and both values.
-// Criterion: |analytic - numeric| <= atol + rtol * |numeric| (PyTorch's gradcheck).
+// Criterion: |analytic - numeric| <= atol + rtol * |numeric| (PyTorch's gradcheck), and some
+// |numeric| >= min_gradient.
 // Clears this thread's double tape first.
 GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double>>& inputs,
                           const GradcheckOptions& options = {});

@@ -5,11 +5,10 @@ namespace sixpack::autograd {
 const std::vector<const char*>& op_names() {
   static const std::vector<const char*> kNames = {
       // elementwise
-      "add", "sub", "mul", "div", "minimum", "maximum", "neg", "scale", "add_scalar", "relu",
-      "leaky_relu", "sigmoid", "tanh", "exp", "log", "sqrt", "pow", "abs", "clamp", "asin", "acos",
-      "atan2",
+      "add", "sub", "mul", "div", "minimum", "maximum", "scale", "add_scalar", "relu", "leaky_relu",
+      "sigmoid", "tanh", "exp", "log", "sqrt", "pow", "abs", "clamp", "asin", "acos", "atan2",
       // reductions
-      "sum", "mean", "amin", "amax", "softmax", "log_softmax", "norm",
+      "sum", "amin", "amax", "softmax", "log_softmax", "norm",
       // shape
       "reshape", "transpose", "permute", "concat", "slice", "index_select",
       // linear algebra, geometry and images

@@ -157,7 +157,8 @@ Var<T> operator-(const Var<T>& x) {
   return neg(x);
 }
 
-// Names of every op above, for the coverage test of the gradient-check suite.
+// The op of every graph node the functions above create (neg and mean are made of scale and
+// sum), for the coverage test of the gradient-check suite.
 const std::vector<const char*>& op_names();
 
 }  // namespace sixpack::autograd

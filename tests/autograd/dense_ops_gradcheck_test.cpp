@@ -3,6 +3,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <set>
+#include <string>
+#include <type_traits>
 
 #include "autograd/ops.h"
 #include "core/errors.h"
@@ -103,8 +106,9 @@ TEST(DenseOps, CdistCoincidentPointsHaveFiniteZeroGradient) {
 TEST(DenseOps, Det3GradientsAndValues) {
   GRADCHECK_OP("det3", [](const Vars& v) { return det3(v[0]); }, {random_tensor({3, 3}, 1)});
   GRADCHECK_OP("det3", [](const Vars& v) { return det3(v[0]); }, {random_tensor({4, 3, 3}, 2)});
-  // Rank-1 matrix: det 0, the cofactor gradient still exists and is checked.
-  Tensor<double> singular({3, 3}, {1, 2, 3, 2, 4, 6, -1, -2, -3});
+  // Rank 2: det 0, but the cofactor gradient is not zero (at rank 1 it would be, and checked
+  // nothing).
+  Tensor<double> singular({3, 3}, {1, 2, 3, 4, 5, 6, 7, 8, 9});
   GRADCHECK_OP("det3", [](const Vars& v) { return det3(v[0]); }, {singular});
   const Tensor<double> x = random_tensor({2, 3, 3}, 3);
   const Tensor<double> d = det3(constant(x)).value();
@@ -166,6 +170,15 @@ TEST(DenseOps, Svd3RepeatedSingularValuesGiveFiniteGradients) {
   ASSERT_EQ(s.S.value()[1], s.S.value()[2]);
   backward(sum(add(sum(s.U), sum(s.V))));
   EXPECT_TRUE(x.grad().array().isFinite().all());
+  // The singular values are smooth there: d(s_0 + s_1 + s_2)/dX = U V^T = I, d s_0 / dX = e0 e0^T.
+  x.zero_grad();
+  backward(sum(svd3(x).S));
+  EXPECT_LT((x.grad().matrix() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-9);
+  x.zero_grad();
+  backward(index_select(svd3(x).S, 0, {0}));
+  Eigen::Matrix3d e00 = Eigen::Matrix3d::Zero();
+  e00(0, 0) = 1;
+  EXPECT_LT((x.grad().matrix() - e00).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // ---- kabsch_rotation --------------------------------------------------------------------------
@@ -331,6 +344,16 @@ TEST(DenseOps, UpsampleBilinearAtPixelOutsideIsAnError) {
 
 // ---- float instantiation ----------------------------------------------------------------------
 
+// The precision of a Var, for constants in generic lambdas: Scalar<decltype(x)>(0.5).
+template <typename V>
+struct ScalarOf;
+template <typename T>
+struct ScalarOf<Var<T>> {
+  using type = T;
+};
+template <typename V>
+using Scalar = typename ScalarOf<std::decay_t<V>>::type;
+
 // Value and input gradients (after backward with a fixed random seed) of f in precision T.
 template <typename T, typename F>
 std::vector<Tensor<double>> value_and_grads(const F& f, const std::vector<Tensor<double>>& inputs) {
@@ -359,6 +382,94 @@ void expect_float_matches_double(const char* op, const F& f,
 }
 
 TEST(DenseOps, FloatMatchesDouble) {
+  std::set<std::string> covered;
+  const auto expect_float_matches_double = [&](const char* op, const auto& f,
+                                               const std::vector<Tensor<double>>& inputs) {
+    autograd::expect_float_matches_double(op, f, inputs);
+    covered.insert(op);
+  };
+  const Tensor<double> a = random_tensor({3, 4}, 20), b = random_tensor({3, 4}, 21);
+  const Tensor<double> positive = random_tensor({3, 4}, 22, 0.5, 2), row = random_tensor({4}, 23);
+  expect_float_matches_double("add", [](const auto& v) { return add(v[0], v[1]); }, {a, row});
+  expect_float_matches_double("sub", [](const auto& v) { return sub(v[0], v[1]); }, {a, row});
+  expect_float_matches_double("mul", [](const auto& v) { return mul(v[0], v[1]); }, {a, b});
+  expect_float_matches_double("div", [](const auto& v) { return div(v[0], v[1]); }, {a, positive});
+  expect_float_matches_double("minimum", [](const auto& v) { return minimum(v[0], v[1]); }, {a, b});
+  expect_float_matches_double("maximum", [](const auto& v) { return maximum(v[0], v[1]); }, {a, b});
+  expect_float_matches_double("atan2", [](const auto& v) { return atan2(v[0], v[1]); }, {a, b});
+  const auto unary = [&](const char* op, const auto& g, const Tensor<double>& x) {
+    expect_float_matches_double(op, [&](const auto& v) { return g(v[0]); }, {x});
+  };
+  unary(
+      "scale", [](const auto& x) { return scale(x, Scalar<decltype(x)>(-2.5)); }, a);
+  unary(
+      "add_scalar", [](const auto& x) { return add_scalar(x, Scalar<decltype(x)>(0.7)); }, a);
+  unary(
+      "relu", [](const auto& x) { return relu(x); }, a);
+  unary(
+      "leaky_relu", [](const auto& x) { return leaky_relu(x); }, a);
+  unary(
+      "sigmoid", [](const auto& x) { return sigmoid(x); }, a);
+  unary(
+      "tanh", [](const auto& x) { return tanh(x); }, a);
+  unary(
+      "exp", [](const auto& x) { return exp(x); }, a);
+  unary(
+      "log", [](const auto& x) { return log(x); }, positive);
+  unary(
+      "sqrt", [](const auto& x) { return sqrt(x); }, positive);
+  unary(
+      "pow", [](const auto& x) { return pow(x, Scalar<decltype(x)>(1.7)); }, positive);
+  unary(
+      "abs", [](const auto& x) { return abs(x); }, a);
+  unary(
+      "clamp",
+      [](const auto& x) { return clamp(x, Scalar<decltype(x)>(-0.5), Scalar<decltype(x)>(0.5)); },
+      a);
+  unary(
+      "asin", [](const auto& x) { return asin(scale(x, Scalar<decltype(x)>(0.9))); }, a);
+  unary(
+      "acos", [](const auto& x) { return acos(scale(x, Scalar<decltype(x)>(0.9))); }, a);
+  unary(
+      "sum", [](const auto& x) { return sum(x, 1); }, a);
+  unary(
+      "amin", [](const auto& x) { return amin(x, 0); }, a);
+  unary(
+      "amax", [](const auto& x) { return amax(x, 1); }, a);
+  unary(
+      "softmax", [](const auto& x) { return softmax(x, 1); }, a);
+  unary(
+      "log_softmax", [](const auto& x) { return log_softmax(x, 0); }, a);
+  unary(
+      "norm", [](const auto& x) { return norm(x, 1); }, a);
+  unary(
+      "reshape",
+      [](const auto& x) {
+        return reshape(x, {2, -1});
+      },
+      a);
+  unary(
+      "transpose", [](const auto& x) { return transpose(x); }, a);
+  unary(
+      "permute",
+      [](const auto& x) {
+        return permute(x, {1, 0});
+      },
+      a);
+  unary(
+      "concat",
+      [](const auto& x) {
+        return concat(std::vector{x, scale(x, Scalar<decltype(x)>(2))}, 0);
+      },
+      a);
+  unary(
+      "slice", [](const auto& x) { return slice(x, 1, 1, 3); }, a);
+  unary(
+      "index_select",
+      [](const auto& x) {
+        return index_select(x, 1, {3, 0, 3});
+      },
+      a);
   expect_float_matches_double("matmul", [](const auto& v) { return matmul(v[0], v[1]); },
                               {random_tensor({2, 3, 4}, 1), random_tensor({2, 4, 5}, 2)});
   expect_float_matches_double(
@@ -381,6 +492,7 @@ TEST(DenseOps, FloatMatchesDouble) {
                                 return upsample_bilinear_at(v[0], 2, {0, 9, 9, 47});
                               },
                               {random_tensor({2, 3, 4}, 14)});
+  for (const char* name : op_names()) EXPECT_TRUE(covered.contains(name)) << name;
 }
 
 }  // namespace

@@ -4,6 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+
+#include "autograd/ops.h"
+
 namespace sixpack::autograd {
 namespace {
 
@@ -57,6 +62,28 @@ TEST(Gradcheck, CatchesMissingGradient) {
     return constant(y);
   };
   EXPECT_FALSE(gradcheck(f, {random_tensor({3}, 4)}).ok);
+}
+
+TEST(Gradcheck, FailsWhenEveryGradientIsTooSmallToJudge) {
+  // 1e-7 * x^2 with no backward at all: atol alone would pass its zero gradient.
+  const auto f = [](const std::vector<Var<double>>& v) { return square_with(v[0], 0, false); };
+  const auto tiny = [&](const std::vector<Var<double>>& v) { return scale(f(v), 1e-7); };
+  const GradcheckResult r = gradcheck(tiny, {random_tensor({3}, 5)});
+  EXPECT_FALSE(r.ok);
+  EXPECT_THAT(r.message, HasSubstr("too small"));
+  EXPECT_LT(r.max_abs_numeric, 1e-6);
+  GradcheckOptions zero_expected;
+  zero_expected.min_gradient = 0;
+  EXPECT_TRUE(gradcheck(tiny, {random_tensor({3}, 5)}, zero_expected).ok);
+}
+
+TEST(Gradcheck, NamesTheOpsOfTheGraph) {
+  const auto f = [](const std::vector<Var<double>>& v) {
+    return add(square_with(v[0], 2, false), v[1]);
+  };
+  const GradcheckResult r = gradcheck(f, {random_tensor({3}, 6), random_tensor({3}, 7)});
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.ops, (std::set<std::string>{"add", "square", "leaf"}));
 }
 
 TEST(Gradcheck, RandomTensorIsSeededAndInRange) {

@@ -24,7 +24,8 @@ std::set<std::string> checked_op_names() {
     std::ifstream in(entry.path());
     std::stringstream text;
     text << in.rdbuf();
-    const std::string s = text.str();
+    // Markers in // comments do not count.
+    const std::string s = std::regex_replace(text.str(), std::regex("//[^\n]*"), "");
     for (std::sregex_iterator it(s.begin(), s.end(), marker), end; it != end; ++it) {
       names.insert((*it)[1].str());
     }

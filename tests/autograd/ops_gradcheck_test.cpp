@@ -86,7 +86,7 @@ TEST(OpsGradcheck, MinimumMaximum) {
 
 TEST(OpsGradcheck, AffineUnary) {
   const Shape s{2, 3, 2};
-  GRADCHECK_OP("neg", on1([](const V& x) { return -x; }), {rnd(s, 15)});
+  GRADCHECK_OP("scale", on1([](const V& x) { return -x; }), {rnd(s, 15)});
   GRADCHECK_OP("scale", on1([](const V& x) { return scale(x, -2.5); }), {rnd(s, 16)});
   GRADCHECK_OP("add_scalar", on1([](const V& x) { return add_scalar(x, 0.7); }), {rnd(s, 17)});
 }
@@ -131,11 +131,11 @@ TEST(OpsGradcheck, AsinAcos) {
 TEST(OpsGradcheck, SumMean) {
   const Tensor<double> x = rnd({2, 3, 4}, 32);
   GRADCHECK_OP("sum", on1([](const V& v) { return sum(v); }), {x});
-  GRADCHECK_OP("mean", on1([](const V& v) { return mean(v); }), {x});
+  GRADCHECK_OP("sum", on1([](const V& v) { return mean(v); }), {x});
   for (int axis : {0, 1, 2, -1, -3}) {
     for (bool keep : {false, true}) {
       GRADCHECK_OP("sum", on1([=](const V& v) { return sum(v, axis, keep); }), {x});
-      GRADCHECK_OP("mean", on1([=](const V& v) { return mean(v, axis, keep); }), {x});
+      GRADCHECK_OP("sum", on1([=](const V& v) { return mean(v, axis, keep); }), {x});
     }
   }
   GRADCHECK_OP("sum", on1([](const V& v) { return sum(v, 0); }), {rnd({5}, 33)});
