@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/io.h"
 #include "tests/testing/temp_dir.h"
@@ -47,7 +48,10 @@ TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {
   EXPECT_EQ(o.exit_code, 2) << o.output;
   EXPECT_NE(o.output.find(path + ":4:3: optim.lrr:"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("optim.lr"), std::string::npos) << o.output;
-  EXPECT_FALSE(fs::exists(dir / "run")) << "nothing may be written for a bad config";
+  // Nothing may be written for a bad config: the folder holds the config alone.
+  std::vector<std::string> written;
+  for (const auto& entry : fs::directory_iterator(dir)) written.push_back(entry.path().filename());
+  EXPECT_EQ(written, std::vector<std::string>{"bad.yaml"});
 }
 
 TEST_F(CliTest, WrongTypeExitsTwo) {

@@ -48,6 +48,7 @@ TEST(MeshIo, ObjQuadsAreTriangulatedWithMaterialColourAndNormals) {
     const Eigen::Vector3f out = (mesh.positions[i] - Eigen::Vector3f::Constant(0.5f)).normalized();
     EXPECT_GT(mesh.normals[i].dot(out), 0.9f);
   }
+  ASSERT_EQ(mesh.colors.size(), mesh.vertex_count());  // empty colours would read as white
   for (const auto& c : mesh.colors) EXPECT_TRUE(c.isApprox(Eigen::Vector3f(0.8f, 0.2f, 0.1f)));
   EXPECT_TRUE(mesh.texture.empty());
   EXPECT_TRUE(mesh.uvs.empty());
@@ -100,6 +101,8 @@ TEST(MeshIo, GltfAppliesNodeTransformAndBaseColour) {
   const Eigen::AlignedBox3f box = mesh.bounds();
   EXPECT_TRUE(box.min().isApprox(Eigen::Vector3f(1, 2, 3)));
   EXPECT_TRUE(box.max().isApprox(Eigen::Vector3f(2, 3, 3)));
+  ASSERT_EQ(mesh.normals.size(), mesh.vertex_count());
+  ASSERT_EQ(mesh.colors.size(), mesh.vertex_count());
   for (const auto& n : mesh.normals) EXPECT_NEAR(n.z(), 1.f, 1e-5f);
   for (const auto& c : mesh.colors) EXPECT_TRUE(c.isApprox(Eigen::Vector3f(0.25f, 0.5f, 0.75f)));
 }
@@ -147,6 +150,7 @@ TEST(MeshIo, MissingTextureIsAWarningAndKeepsMaterialColour) {
   EXPECT_THAT(log.str(), HasSubstr("warning"));
   EXPECT_TRUE(mesh.texture.empty());
   EXPECT_EQ(mesh.triangles.size(), 1u);
+  ASSERT_EQ(mesh.colors.size(), mesh.vertex_count());
   for (const auto& c : mesh.colors) EXPECT_TRUE(c.isApprox(Eigen::Vector3f(0.1f, 0.5f, 0.9f)));
 }
 
@@ -168,7 +172,7 @@ void expect_error_naming(const std::string& path, const std::string& detail) {
 
 TEST(MeshIo, ErrorsNameTheFile) {
   expect_error_naming(asset("does_not_exist.obj"), "no such mesh file");
-  expect_error_naming(asset("no_faces.obj"), "");
+  expect_error_naming(asset("no_faces.obj"), "no faces");  // assimp's validation
   expect_error_naming(asset("nan_vertex.obj"), "not finite");
 }
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -109,20 +110,27 @@ TEST_F(PairGeneratorTest, LabelsAndShapes) {
 
 TEST_F(PairGeneratorTest, MotionAndPriorsWithinTheConfiguredRanges) {
   const PairConfig config = small_config(6);
+  double largest_turn = 0, largest_shift = 0;  // the pairs do move: not just upper bounds
   for (const auto& pair : pairs) {
     const Eigen::Vector3d euler = euler_xyz(pair.gt_pose[1].R * pair.gt_pose[0].R.transpose());
+    largest_turn = std::max(largest_turn, euler.cwiseAbs().maxCoeff());
+    largest_shift =
+        std::max(largest_shift, (pair.gt_pose[1].t - pair.gt_pose[0].t).cwiseAbs().maxCoeff());
     EXPECT_LE(euler.cwiseAbs().maxCoeff(), config.max_rotation + 1e-9);
     EXPECT_LE((pair.gt_pose[1].t - pair.gt_pose[0].t).cwiseAbs().maxCoeff(),
               config.max_translation + 1e-9);
     for (int k = 0; k < 2; ++k) {
       EXPECT_LE((pair.frames[k].prior.t - pair.gt_pose[k].t).cwiseAbs().maxCoeff(),
                 config.prior_jitter + 1e-12);
-      const Eigen::Vector3d turn = euler_xyz(pair.gt_pose[k].R.transpose() * pair.frames[k].prior.R);
+      const Eigen::Vector3d turn =
+          euler_xyz(pair.gt_pose[k].R.transpose() * pair.frames[k].prior.R);
       EXPECT_LE(turn.cwiseAbs().maxCoeff(), config.prior_rotation + 1e-9);
-      EXPECT_GT(turn.norm(), 1e-6);  // the prior is turned, as the tracker's cube would be
+      EXPECT_GT(turn.norm(), 1e-6);           // the prior is turned, as the tracker's cube would be
       EXPECT_GT(pair.gt_pose[k].t.z(), 0.3);  // in front of the camera
     }
   }
+  EXPECT_GT(largest_turn, 0.2 * config.max_rotation);
+  EXPECT_GT(largest_shift, 0.2 * config.max_translation);
 }
 
 // The sampled points, taken back through the GT pose, lie on the instance's

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -106,15 +107,23 @@ TEST(RandomViewpoint, WithinTheConfiguredRanges) {
   const SceneSettings s;
   std::mt19937_64 rng(2);
   const Eigen::Vector3d target(0, 0, 0.05);
+  double nearest = 1e9, farthest = 0, min_azimuth = 1e9, max_azimuth = -1e9;
   for (int i = 0; i < 50; ++i) {
     const core::Pose camera = random_viewpoint(target, s, rng);
     const Eigen::Vector3d eye = camera.inverse().t;
+    nearest = std::min(nearest, (eye - target).norm());
+    farthest = std::max(farthest, (eye - target).norm());
+    min_azimuth = std::min(min_azimuth, std::atan2(eye.y(), eye.x()));
+    max_azimuth = std::max(max_azimuth, std::atan2(eye.y(), eye.x()));
     const double jitter = std::sqrt(3.0) * s.look_jitter;
     EXPECT_GT((eye - target).norm(), s.min_distance - jitter);
     EXPECT_LT((eye - target).norm(), s.max_distance + jitter);
     EXPECT_GT(eye.z(), target.z() + s.min_distance * std::sin(s.min_elevation) - jitter);
     EXPECT_LT(camera.apply(target).head<2>().norm() / camera.apply(target).z(), 0.15);
   }
+  // The viewpoints vary: distance over much of its range, azimuth around the object.
+  EXPECT_GT(farthest - nearest, 0.5 * (s.max_distance - s.min_distance));
+  EXPECT_GT(max_azimuth - min_azimuth, 3.0);
 }
 
 TEST(CameraTrajectory, SmoothHandHeldOrbitDeterministicPerSeed) {
