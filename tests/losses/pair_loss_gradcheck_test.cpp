@@ -70,13 +70,21 @@ void check_whole_model(bool symmetric, bool recentred) {
     return pair_losses(p, pair).total;
   };
   EXPECT_GRADCHECK(f, inputs);
-  // The check means something only if no layer is dead: every tensor gets a gradient.
+  // The check means something only if no layer is dead: every tensor gets a gradient above the
+  // check's atol, so a wrong one would be told from a right one. The one exception is exact:
+  // the attention's output bias shifts every anchor's logit alike, which the softmax over
+  // anchors ignores.
   std::vector<Var<double>> leaves;
   leaves.reserve(inputs.size());
   for (const auto& x : inputs) leaves.push_back(autograd::parameter(x));
   autograd::backward(f(leaves));
   for (size_t i = 0; i < names.size(); ++i) {
-    EXPECT_GT(leaves[i].grad().array().abs().maxCoeff(), 0) << names[i];
+    const double largest = leaves[i].grad().array().abs().maxCoeff();
+    if (names[i] == "attention.fc2.bias") {
+      EXPECT_LT(largest, 1e-12);
+    } else {
+      EXPECT_GT(largest, autograd::GradcheckOptions{}.atol) << names[i];
+    }
   }
 }
 
