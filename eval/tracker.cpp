@@ -61,33 +61,51 @@ double view_change_degrees(const core::Pose& a, const core::Pose& b) {
   return (core::rotation_angle(a.R, b.R) + ray) * 180.0 / std::numbers::pi;
 }
 
+KeypointDetector network_detector(const models::SixPackNet<float>& net,
+                                  const data::FrameSettings& settings,
+                                  const core::Intrinsics& intrinsics, uint64_t seed) {
+  return [&net, settings, intrinsics, rng = std::mt19937_64(seed)](
+             const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior,
+             const Eigen::Vector3d& extents,
+             bool centre_anchor) mutable -> std::optional<Keypoints> {
+    const auto frame = data::prepare_frame(rgb, depth, intrinsics, prior, extents, settings, rng);
+    if (!frame) return std::nullopt;
+    autograd::NoGradGuard no_grad;
+    const auto output = net.forward(*frame);
+    const int64_t anchor = centre_anchor ? output.confidence.value().numel() / 2  // grid middle
+                                         : models::most_confident_anchor<float>(output);
+    return models::anchor_keypoints_camera<float>(output, *frame, anchor);
+  };
+}
+
+namespace {
+data::FrameSettings tracking_settings(data::FrameSettings settings, const TrackerOptions& options) {
+  if (options.num_points > 0) settings.num_points = options.num_points;
+  settings.stratified = options.stratified;
+  return settings;
+}
+}  // namespace
+
 KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
                                  const data::FrameSettings& settings,
                                  const core::Intrinsics& intrinsics, const TrackerOptions& options,
                                  uint64_t seed)
-    : net_(net),
-      settings_(settings),
-      intrinsics_(intrinsics),
+    : KeypointTracker(network_detector(net, tracking_settings(settings, options), intrinsics, seed),
+                      options) {}
+
+KeypointTracker::KeypointTracker(KeypointDetector detector, const TrackerOptions& options)
+    : detector_(std::move(detector)),
       options_(options),
-      rng_(seed),
       filter_(options.temporal ? options.measurement_gain : 1.0,
-              options.temporal ? options.velocity_gain : 0.0, options.symmetric) {
-  if (options.num_points > 0) settings_.num_points = options.num_points;
-  settings_.stratified = options.stratified;
-}
+              options.temporal ? options.velocity_gain : 0.0, options.symmetric) {}
 
 std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat& rgb,
                                                                   const cv::Mat& depth,
                                                                   const core::Pose& prior,
                                                                   bool centre_anchor) {
-  const auto frame = data::prepare_frame(rgb, depth, intrinsics_, prior, extents_, settings_, rng_);
-  if (!frame) return std::nullopt;
-  autograd::NoGradGuard no_grad;
-  const auto output = net_.forward(*frame);
-  const int64_t anchor = centre_anchor || options_.centre_anchor
-                             ? output.confidence.value().numel() / 2  // the middle of the G^3 grid
-                             : models::most_confident_anchor<float>(output);
-  return Detection{models::anchor_keypoints_camera<float>(output, *frame, anchor), prior};
+  auto keypoints = detector_(rgb, depth, prior, extents_, centre_anchor || options_.centre_anchor);
+  if (!keypoints) return std::nullopt;
+  return Detection{std::move(*keypoints), prior};
 }
 
 std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(

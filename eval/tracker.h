@@ -81,10 +81,25 @@ struct TrackResult {
   Keypoints keypoints;
 };
 
+// Keypoints ([K, 3], camera metres) of a frame with the search cube at `prior` around a box of
+// `extents`: of the most confident anchor, or of the cube's centre anchor when `centre_anchor`.
+// nullopt when the cube holds too few points.
+using KeypointDetector = std::function<std::optional<Keypoints>(
+    const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior,
+    const Eigen::Vector3d& extents, bool centre_anchor)>;
+
+// The network's detector: frames prepared with `settings` (points sampled from `seed`).
+KeypointDetector network_detector(const models::SixPackNet<float>& net,
+                                  const data::FrameSettings& settings,
+                                  const core::Intrinsics& intrinsics, uint64_t seed);
+
 class KeypointTracker {
  public:
+  // The network's keypoints, points per frame and sampling as the options say.
   KeypointTracker(const models::SixPackNet<float>& net, const data::FrameSettings& settings,
                   const core::Intrinsics& intrinsics, const TrackerOptions& options, uint64_t seed);
+  // Any detector's keypoints (tests, other keypoint sources).
+  KeypointTracker(KeypointDetector detector, const TrackerOptions& options);
 
   // rgb: CV_8UC3 RGB, depth: CV_32F metres. Never throws for lack of data; never returns NaN.
   TrackResult init(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& initial,
@@ -111,11 +126,8 @@ class KeypointTracker {
   void renew_reference(const Keypoints& keypoints, const core::Pose& pose);
   bool implausible(const core::Pose& from, const core::Pose& to) const;
 
-  const models::SixPackNet<float>& net_;
-  data::FrameSettings settings_;
-  core::Intrinsics intrinsics_;
+  KeypointDetector detector_;
   TrackerOptions options_;
-  std::mt19937_64 rng_;
   Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
 
   MotionFilter filter_;         // last estimate and velocity

@@ -28,19 +28,31 @@ TEST(ShippedConfigs, EveryOneParsesAgainstItsSchema) {
 TEST(EvalConfig, TrackerKeysReachTheTrackerAndDefaultToItsDefaults) {
   const TrackerOptions defaults;
   const TrackerOptions plain = tracker_options(core::Config::defaults(eval_schema()));
+  EXPECT_EQ(plain.candidate_search, defaults.candidate_search);
+  EXPECT_EQ(plain.init_rounds, defaults.init_rounds);
   EXPECT_EQ(plain.max_step_translation, defaults.max_step_translation);
   EXPECT_EQ(plain.max_step_rotation, defaults.max_step_rotation);
   EXPECT_EQ(plain.keyframe_degrees, defaults.keyframe_degrees);
+  EXPECT_EQ(plain.stratified, defaults.stratified);
+  EXPECT_EQ(plain.num_points, defaults.num_points);
+  EXPECT_EQ(plain.measurement_gain, defaults.measurement_gain);
   EXPECT_EQ(plain.velocity_gain, defaults.velocity_gain);
-  EXPECT_EQ(plain.candidate_search, defaults.candidate_search);
-  EXPECT_EQ(plain.init_rounds, defaults.init_rounds);
+  // Every key set to a value of its own, none a default, so no two keys can be swapped unseen.
   const TrackerOptions set = tracker_options(core::Config::defaults(
-      eval_schema(), {"tracker.max_step_translation=0.03", "tracker.max_step_rotation=0.2",
-                      "tracker.keyframe_degrees=5", "tracker.stratified=false"}));
+      eval_schema(),
+      {"tracker.candidate_search=true", "tracker.init_rounds=3",
+       "tracker.max_step_translation=0.03", "tracker.max_step_rotation=0.2",
+       "tracker.keyframe_degrees=5", "tracker.stratified=false", "tracker.num_points=700",
+       "tracker.measurement_gain=0.4", "tracker.velocity_gain=0.3"}));
+  EXPECT_TRUE(set.candidate_search);
+  EXPECT_EQ(set.init_rounds, 3);
   EXPECT_EQ(set.max_step_translation, 0.03);
   EXPECT_EQ(set.max_step_rotation, 0.2);
   EXPECT_EQ(set.keyframe_degrees, 5.0);
   EXPECT_FALSE(set.stratified);
+  EXPECT_EQ(set.num_points, 700);
+  EXPECT_EQ(set.measurement_gain, 0.4);
+  EXPECT_EQ(set.velocity_gain, 0.3);
 }
 
 TEST(EvalConfig, FilmedInstanceCountsReachTheSequencesAndDefaultToTheGenerators) {

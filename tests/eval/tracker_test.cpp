@@ -161,6 +161,95 @@ void expect_same_pose(const core::Pose& a, const core::Pose& b, double tolerance
   EXPECT_LT((a.t - b.t).norm(), tolerance);
 }
 
+// A perfect keypoint detector: the object's keypoints at `truth`, wherever the cube is, unless
+// the cube's centre is more than 5 cm from the object's or `hidden` is set (too few points).
+struct ExactDetector {
+  core::Pose truth = object_pose();
+  bool hidden = false;
+  Eigen::Vector3d jump = Eigen::Vector3d::Zero();  // added to every keypoint (a detector failure)
+  Keypoints object =
+      (Keypoints(5, 3) << 0.03, 0, 0, -0.03, 0, 0, 0, 0.04, 0, 0, -0.04, 0.01, 0, 0, -0.01)
+          .finished();  // centroid at the object's origin
+
+  KeypointDetector as_detector() {
+    return [this](const cv::Mat&, const cv::Mat&, const core::Pose& prior, const Eigen::Vector3d&,
+                  bool) -> std::optional<Keypoints> {
+      if (hidden || (prior.t - truth.t).norm() > 0.05) return std::nullopt;
+      Keypoints camera = (object * truth.R.transpose()).rowwise() + (truth.t + jump).transpose();
+      return camera;
+    };
+  }
+};
+
+TrackerOptions exact_options(bool temporal) {
+  TrackerOptions o;
+  o.temporal = temporal;
+  return o;
+}
+
+// Poses agree to 1e-7 below: the floor of rotation_angle's acos near 1, not a tracking error.
+const cv::Mat& no_image() {
+  static const cv::Mat kEmpty;
+  return kEmpty;
+}
+
+TEST(TrackerWithExactKeypoints, RecoversEveryPoseExactly) {
+  for (const bool temporal : {false, true}) {
+    ExactDetector detector;
+    KeypointTracker tracker(detector.as_detector(), exact_options(temporal));
+    core::Pose start = detector.truth;
+    start.t += Eigen::Vector3d(0.012, -0.018, 0.009);  // the refinement moves it to the centroid
+    const TrackResult first = tracker.init(no_image(), no_image(), start, Eigen::Vector3d::Ones());
+    ASSERT_FALSE(first.lost);
+    expect_same_pose(first.pose, detector.truth, 1e-12);
+    for (int i = 0; i < 40; ++i) {  // 40 degrees of turn: the keyframe chain renews 4 times
+      detector.truth = steady_step(detector.truth);
+      const TrackResult r = tracker.track(no_image(), no_image());
+      ASSERT_FALSE(r.lost) << "frame " << i;
+      expect_same_pose(r.pose, detector.truth, 1e-7);
+    }
+  }
+}
+
+TEST(TrackerWithExactKeypoints, ImplausibleStepKeepsThePredictionAndRecovers) {
+  ExactDetector detector;
+  KeypointTracker tracker(detector.as_detector(), exact_options(false));
+  tracker.init(no_image(), no_image(), detector.truth, Eigen::Vector3d::Ones());
+  const core::Pose before = detector.truth;
+  detector.jump = Eigen::Vector3d(0.15, 0, 0);  // beyond the 10 cm gate
+  const TrackResult jumped = tracker.track(no_image(), no_image());
+  EXPECT_FALSE(jumped.lost);
+  expect_same_pose(jumped.pose, before, 1e-12);
+  // Measured against the jumped keypoints, the good ones move 15 cm back: also rejected, and
+  // the reference is renewed from them, so the frames after are exact again.
+  detector.jump.setZero();
+  expect_same_pose(tracker.track(no_image(), no_image()).pose, before, 1e-12);
+  for (int i = 0; i < 5; ++i) {
+    detector.truth = steady_step(detector.truth);
+    expect_same_pose(tracker.track(no_image(), no_image()).pose, detector.truth, 1e-7);
+  }
+}
+
+TEST(TrackerWithExactKeypoints, LostFramesHoldThePoseAndTheObjectIsReacquired) {
+  ExactDetector detector;
+  KeypointTracker tracker(detector.as_detector(), exact_options(false));
+  tracker.init(no_image(), no_image(), detector.truth, Eigen::Vector3d::Ones());
+  const core::Pose seen = detector.truth;
+  detector.hidden = true;
+  detector.truth.t += Eigen::Vector3d(0.02, 0.01, 0);  // moves while hidden, without turning
+  for (int i = 0; i < 3; ++i) {
+    const TrackResult r = tracker.track(no_image(), no_image());
+    EXPECT_TRUE(r.lost);
+    expect_same_pose(r.pose, seen, 1e-12);
+  }
+  detector.hidden = false;  // seen again: the refinement re-centres on it
+  const TrackResult back = tracker.track(no_image(), no_image());
+  EXPECT_FALSE(back.lost);
+  expect_same_pose(back.pose, detector.truth, 1e-12);
+  detector.truth = steady_step(detector.truth);
+  expect_same_pose(tracker.track(no_image(), no_image()).pose, detector.truth, 1e-7);
+}
+
 TEST(MotionFilterTest, UnitGainsAreThePapersConstantVelocity) {
   MotionFilter filter(1.0, 1.0);
   filter.reset(object_pose());
