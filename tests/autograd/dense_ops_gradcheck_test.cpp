@@ -400,76 +400,42 @@ TEST(DenseOps, FloatMatchesDouble) {
   const auto unary = [&](const char* op, const auto& g, const Tensor<double>& x) {
     expect_float_matches_double(op, [&](const auto& v) { return g(v[0]); }, {x});
   };
-  unary(
-      "scale", [](const auto& x) { return scale(x, Scalar<decltype(x)>(-2.5)); }, a);
-  unary(
-      "add_scalar", [](const auto& x) { return add_scalar(x, Scalar<decltype(x)>(0.7)); }, a);
-  unary(
-      "relu", [](const auto& x) { return relu(x); }, a);
-  unary(
-      "leaky_relu", [](const auto& x) { return leaky_relu(x); }, a);
-  unary(
-      "sigmoid", [](const auto& x) { return sigmoid(x); }, a);
-  unary(
-      "tanh", [](const auto& x) { return tanh(x); }, a);
-  unary(
-      "exp", [](const auto& x) { return exp(x); }, a);
-  unary(
-      "log", [](const auto& x) { return log(x); }, positive);
-  unary(
-      "sqrt", [](const auto& x) { return sqrt(x); }, positive);
-  unary(
-      "pow", [](const auto& x) { return pow(x, Scalar<decltype(x)>(1.7)); }, positive);
-  unary(
-      "abs", [](const auto& x) { return abs(x); }, a);
-  unary(
-      "clamp",
-      [](const auto& x) { return clamp(x, Scalar<decltype(x)>(-0.5), Scalar<decltype(x)>(0.5)); },
-      a);
-  unary(
-      "asin", [](const auto& x) { return asin(scale(x, Scalar<decltype(x)>(0.9))); }, a);
-  unary(
-      "acos", [](const auto& x) { return acos(scale(x, Scalar<decltype(x)>(0.9))); }, a);
-  unary(
-      "sum", [](const auto& x) { return sum(x, 1); }, a);
-  unary(
-      "amin", [](const auto& x) { return amin(x, 0); }, a);
-  unary(
-      "amax", [](const auto& x) { return amax(x, 1); }, a);
-  unary(
-      "softmax", [](const auto& x) { return softmax(x, 1); }, a);
-  unary(
-      "log_softmax", [](const auto& x) { return log_softmax(x, 0); }, a);
-  unary(
-      "norm", [](const auto& x) { return norm(x, 1); }, a);
-  unary(
-      "reshape",
-      [](const auto& x) {
-        return reshape(x, {2, -1});
-      },
-      a);
-  unary(
-      "transpose", [](const auto& x) { return transpose(x); }, a);
-  unary(
-      "permute",
-      [](const auto& x) {
-        return permute(x, {1, 0});
-      },
-      a);
-  unary(
-      "concat",
-      [](const auto& x) {
-        return concat(std::vector{x, scale(x, Scalar<decltype(x)>(2))}, 0);
-      },
-      a);
-  unary(
-      "slice", [](const auto& x) { return slice(x, 1, 1, 3); }, a);
-  unary(
-      "index_select",
-      [](const auto& x) {
-        return index_select(x, 1, {3, 0, 3});
-      },
-      a);
+  // UNARY(op, input, expression of x); c(v) is the constant v in x's precision.
+#define UNARY(op, input, ...)                                                            \
+  unary(                                                                                 \
+      op,                                                                                \
+      [](const auto& x) {                                                                \
+        [[maybe_unused]] const auto c = [](double v) { return Scalar<decltype(x)>(v); }; \
+        return __VA_ARGS__;                                                              \
+      },                                                                                 \
+      input)
+  UNARY("scale", a, scale(x, c(-2.5)));
+  UNARY("add_scalar", a, add_scalar(x, c(0.7)));
+  UNARY("relu", a, relu(x));
+  UNARY("leaky_relu", a, leaky_relu(x));
+  UNARY("sigmoid", a, sigmoid(x));
+  UNARY("tanh", a, tanh(x));
+  UNARY("exp", a, exp(x));
+  UNARY("log", positive, log(x));
+  UNARY("sqrt", positive, sqrt(x));
+  UNARY("pow", positive, pow(x, c(1.7)));
+  UNARY("abs", a, abs(x));
+  UNARY("clamp", a, clamp(x, c(-0.5), c(0.5)));
+  UNARY("asin", a, asin(scale(x, c(0.9))));
+  UNARY("acos", a, acos(scale(x, c(0.9))));
+  UNARY("sum", a, sum(x, 1));
+  UNARY("amin", a, amin(x, 0));
+  UNARY("amax", a, amax(x, 1));
+  UNARY("softmax", a, softmax(x, 1));
+  UNARY("log_softmax", a, log_softmax(x, 0));
+  UNARY("norm", a, norm(x, 1));
+  UNARY("reshape", a, reshape(x, {2, -1}));
+  UNARY("transpose", a, transpose(x));
+  UNARY("permute", a, permute(x, {1, 0}));
+  UNARY("concat", a, concat(std::vector{x, scale(x, c(2))}, 0));
+  UNARY("slice", a, slice(x, 1, 1, 3));
+  UNARY("index_select", a, index_select(x, 1, {3, 0, 3}));
+#undef UNARY
   expect_float_matches_double("matmul", [](const auto& v) { return matmul(v[0], v[1]); },
                               {random_tensor({2, 3, 4}, 1), random_tensor({2, 4, 5}, 2)});
   expect_float_matches_double(
