@@ -187,7 +187,6 @@ TrackerOptions exact_options(bool temporal) {
   return o;
 }
 
-// Poses agree to 1e-7 below: the floor of rotation_angle's acos near 1, not a tracking error.
 const cv::Mat& no_image() {
   static const cv::Mat kEmpty;
   return kEmpty;
@@ -202,10 +201,11 @@ TEST(TrackerWithExactKeypoints, RecoversEveryPoseExactly) {
     const TrackResult first = tracker.init(no_image(), no_image(), start, Eigen::Vector3d::Ones());
     ASSERT_FALSE(first.lost);
     expect_same_pose(first.pose, detector.truth, 1e-12);
-    for (int i = 0; i < 40; ++i) {  // 40 degrees of turn: the keyframe chain renews 4 times
+    for (int i = 0; i < 40; ++i) {  // 40 degrees of turn: the keyframe chain renews about 4 times
       detector.truth = steady_step(detector.truth);
       const TrackResult r = tracker.track(no_image(), no_image());
       ASSERT_FALSE(r.lost) << "frame " << i;
+      // 1e-7: the floor of rotation_angle's acos near 1, not a tracking error.
       expect_same_pose(r.pose, detector.truth, 1e-7);
     }
   }
