@@ -1,7 +1,7 @@
-seed: 5  # master seed: instances, pairs, weights, order
+seed: 7  # master seed: instances, pairs, weights, order
 run:
-  name: "laptop_c5"  # run directory name under run.root
-  root: "runs/s11/na"  # folder holding run directories
+  name: "laptop_c7"  # run directory name under run.root
+  root: "runs/s12/na"  # folder holding run directories
 data:
   category: "laptop"  # category trained
   instances:
@@ -34,7 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: "runs/s11/na/laptop_c4/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  init: "runs/s12/na/laptop_c6/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
