@@ -99,18 +99,15 @@ KeypointTracker::KeypointTracker(KeypointDetector detector, const TrackerOptions
       filter_(options.temporal ? options.measurement_gain : 1.0,
               options.temporal ? options.velocity_gain : 0.0, options.symmetric) {}
 
-std::optional<KeypointTracker::Detection> KeypointTracker::detect(const cv::Mat& rgb,
-                                                                  const cv::Mat& depth,
-                                                                  const core::Pose& prior,
-                                                                  bool centre_anchor) {
-  auto keypoints = detector_(rgb, depth, prior, extents_, centre_anchor || options_.centre_anchor);
-  if (!keypoints) return std::nullopt;
-  return Detection{std::move(*keypoints), prior};
+std::optional<Keypoints> KeypointTracker::detect(const cv::Mat& rgb, const cv::Mat& depth,
+                                                 const core::Pose& prior, bool centre_anchor) {
+  return detector_(rgb, depth, prior, extents_, centre_anchor || options_.centre_anchor);
 }
 
-std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(
-    const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior) {
-  std::optional<Detection> best;
+std::optional<Keypoints> KeypointTracker::detect_with_search(const cv::Mat& rgb,
+                                                             const cv::Mat& depth,
+                                                             const core::Pose& prior) {
+  std::optional<Keypoints> best;
   double best_residual = std::numeric_limits<double>::infinity();
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
@@ -119,8 +116,8 @@ std::optional<KeypointTracker::Detection> KeypointTracker::detect_with_search(
         candidate.t += search_step_ * Eigen::Vector3d(dx, dy, dz);
         auto detection = detect(rgb, depth, candidate, false);
         if (!detection) continue;
-        const core::Pose pose = core::kabsch(reference_, detection->keypoints);
-        const double residual = keypoint_residual(reference_, detection->keypoints, pose);
+        const core::Pose pose = core::kabsch(reference_, *detection);
+        const double residual = keypoint_residual(reference_, *detection, pose);
         if (residual < best_residual) {
           best_residual = residual;
           best = std::move(detection);
@@ -165,9 +162,7 @@ TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
   const Refinement refined =
       refine_to_centroid(start, options_.init_rounds,
                          [&](const core::Pose& prior, int round) -> std::optional<Keypoints> {
-                           auto detection = detect(rgb, depth, prior, first_frame && round == 0);
-                           if (!detection) return std::nullopt;
-                           return std::move(detection->keypoints);
+                           return detect(rgb, depth, prior, first_frame && round == 0);
                          });
   need_reference_ = refined.keypoints.rows() == 0;
   if (need_reference_) return TrackResult{filter_.pose(), true, Keypoints()};
@@ -198,27 +193,27 @@ TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
 
 TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   const core::Pose predicted = filter_.predict();
-  std::optional<Detection> detection = options_.candidate_search && !need_reference_
+  std::optional<Keypoints> detection = options_.candidate_search && !need_reference_
                                            ? detect_with_search(rgb, depth, predicted)
                                            : detect(rgb, depth, predicted, false);
   if (!detection) return extrapolate(predicted);
   // Seen again after a lost stretch: re-centre on the object as at the first frame.
   if (need_reference_) return acquire(rgb, depth, predicted, false);
   // Keypoints move with the object: current = pose * reference (object frame).
-  const core::Pose measured = core::kabsch(reference_, detection->keypoints);
+  const core::Pose measured = core::kabsch(reference_, *detection);
   if (!measured.R.allFinite() || !measured.t.allFinite()) return extrapolate(predicted);
   if (implausible(filter_.pose(), measured)) {
     filter_.reset(predicted);
-    renew_reference(detection->keypoints, predicted);
-    return TrackResult{predicted, false, detection->keypoints};
+    renew_reference(*detection, predicted);
+    return TrackResult{predicted, false, *detection};
   }
   const core::Pose& pose = filter_.update(measured);
   // The next pose is measured against keypoints that show the object at `measured`: the chain
   // of measurements stays whole, the filter only smooths what is reported and predicted.
   if (view_change_degrees(reference_pose_, measured) >= options_.keyframe_degrees) {
-    renew_reference(detection->keypoints, measured);
+    renew_reference(*detection, measured);
   }
-  return TrackResult{pose, false, detection->keypoints};
+  return TrackResult{pose, false, *detection};
 }
 
 }  // namespace sixpack::eval

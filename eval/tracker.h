@@ -107,16 +107,12 @@ class KeypointTracker {
   TrackResult track(const cv::Mat& rgb, const cv::Mat& depth);
 
  private:
-  struct Detection {
-    Keypoints keypoints;
-    core::Pose prior;
-  };
   // Keypoints of the frame with the search cube at `prior`: of the most confident anchor, or of
   // the centre anchor (first frame, as the released code). nullopt when the cube is empty.
-  std::optional<Detection> detect(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior,
+  std::optional<Keypoints> detect(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& prior,
                                   bool centre_anchor);
   // Best of 27 translation candidates around `prior` by Kabsch residual to the reference.
-  std::optional<Detection> detect_with_search(const cv::Mat& rgb, const cv::Mat& depth,
+  std::optional<Keypoints> detect_with_search(const cv::Mat& rgb, const cv::Mat& depth,
                                               const core::Pose& prior);
   // refine_to_centroid from `start` with this frame's keypoints; sets the reference.
   TrackResult acquire(const cv::Mat& rgb, const cv::Mat& depth, const core::Pose& start,
