@@ -203,14 +203,14 @@ Var<T> upsample_bilinear_at(const Var<T>& x, int factor, const std::vector<int64
   }
   // Backward walks the points stably sorted by pixel: each pixel's gradient row sums its points in
   // point order, and pixels come in raster order. These are the same sums, in the same order, as
-  // the backward of a dense upsampling followed by a gather, without the dense planes.
-  std::vector<size_t> order(pixels.size());
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return pixels[a] < pixels[b]; });
+  // the backward of a dense upsampling followed by a gather, without the dense planes. The order
+  // is found there, not here: tracking runs this forward on every frame without a gradient.
   return make_result<T>(
-      "upsample_bilinear_at", std::move(out), {x},
-      [=, pixels = pixels, order = std::move(order)](Node<T>& node) {
+      "upsample_bilinear_at", std::move(out), {x}, [=, pixels = pixels](Node<T>& node) {
+        std::vector<size_t> order(pixels.size());
+        std::iota(order.begin(), order.end(), size_t{0});
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return pixels[a] < pixels[b]; });
         const T* g = std::as_const(node.grad).data();
         T* dx = node.inputs[0]->grad_buffer().data();
         std::vector<T> row(static_cast<size_t>(channels));  // one pixel's summed gradient
