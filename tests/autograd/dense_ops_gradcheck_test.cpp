@@ -383,22 +383,22 @@ void expect_float_matches_double(const char* op, const F& f,
 
 TEST(DenseOps, FloatMatchesDouble) {
   std::set<std::string> covered;
-  const auto expect_float_matches_double = [&](const char* op, const auto& f,
-                                               const std::vector<Tensor<double>>& inputs) {
-    autograd::expect_float_matches_double(op, f, inputs);
+  // Every op goes through `check`, which records it, so the list can be checked for gaps.
+  const auto check = [&](const char* op, const auto& f, const std::vector<Tensor<double>>& inputs) {
+    expect_float_matches_double(op, f, inputs);
     covered.insert(op);
   };
   const Tensor<double> a = random_tensor({3, 4}, 20), b = random_tensor({3, 4}, 21);
   const Tensor<double> positive = random_tensor({3, 4}, 22, 0.5, 2), row = random_tensor({4}, 23);
-  expect_float_matches_double("add", [](const auto& v) { return add(v[0], v[1]); }, {a, row});
-  expect_float_matches_double("sub", [](const auto& v) { return sub(v[0], v[1]); }, {a, row});
-  expect_float_matches_double("mul", [](const auto& v) { return mul(v[0], v[1]); }, {a, b});
-  expect_float_matches_double("div", [](const auto& v) { return div(v[0], v[1]); }, {a, positive});
-  expect_float_matches_double("minimum", [](const auto& v) { return minimum(v[0], v[1]); }, {a, b});
-  expect_float_matches_double("maximum", [](const auto& v) { return maximum(v[0], v[1]); }, {a, b});
-  expect_float_matches_double("atan2", [](const auto& v) { return atan2(v[0], v[1]); }, {a, b});
+  check("add", [](const auto& v) { return add(v[0], v[1]); }, {a, row});
+  check("sub", [](const auto& v) { return sub(v[0], v[1]); }, {a, row});
+  check("mul", [](const auto& v) { return mul(v[0], v[1]); }, {a, b});
+  check("div", [](const auto& v) { return div(v[0], v[1]); }, {a, positive});
+  check("minimum", [](const auto& v) { return minimum(v[0], v[1]); }, {a, b});
+  check("maximum", [](const auto& v) { return maximum(v[0], v[1]); }, {a, b});
+  check("atan2", [](const auto& v) { return atan2(v[0], v[1]); }, {a, b});
   const auto unary = [&](const char* op, const auto& g, const Tensor<double>& x) {
-    expect_float_matches_double(op, [&](const auto& v) { return g(v[0]); }, {x});
+    check(op, [&](const auto& v) { return g(v[0]); }, {x});
   };
   // UNARY(op, input, expression of x); c(v) is the constant v in x's precision.
 #define UNARY(op, input, ...)                                                            \
@@ -436,28 +436,24 @@ TEST(DenseOps, FloatMatchesDouble) {
   UNARY("slice", a, slice(x, 1, 1, 3));
   UNARY("index_select", a, index_select(x, 1, {3, 0, 3}));
 #undef UNARY
-  expect_float_matches_double("matmul", [](const auto& v) { return matmul(v[0], v[1]); },
-                              {random_tensor({2, 3, 4}, 1), random_tensor({2, 4, 5}, 2)});
-  expect_float_matches_double(
-      "linear", [](const auto& v) { return linear(v[0], v[1], v[2]); },
-      {random_tensor({6, 5}, 3), random_tensor({4, 5}, 4), random_tensor({4}, 5)});
-  expect_float_matches_double("cdist", [](const auto& v) { return cdist(v[0], v[1]); },
-                              {random_tensor({5, 3}, 6), random_tensor({4, 3}, 7)});
-  expect_float_matches_double("det3", [](const auto& v) { return det3(v[0]); },
-                              {random_tensor({2, 3, 3}, 8)});
-  expect_float_matches_double("svd3", [](const auto& v) { return svd3(v[0]).S; },
-                              {with_singular_values({3, 1.5, 0.5}, 9)});
-  expect_float_matches_double("kabsch_rotation",
-                              [](const auto& v) { return kabsch_rotation(v[0]); },
-                              {with_singular_values({3, 2, 1}, 10)});
-  expect_float_matches_double(
-      "conv2d", [](const auto& v) { return conv2d(v[0], v[1], v[2], 2, 1); },
-      {random_tensor({2, 3, 7, 6}, 11), random_tensor({4, 3, 3, 3}, 12), random_tensor({4}, 13)});
-  expect_float_matches_double("upsample_bilinear_at",
-                              [](const auto& v) {
-                                return upsample_bilinear_at(v[0], 2, {0, 9, 9, 47});
-                              },
-                              {random_tensor({2, 3, 4}, 14)});
+  check("matmul", [](const auto& v) { return matmul(v[0], v[1]); },
+        {random_tensor({2, 3, 4}, 1), random_tensor({2, 4, 5}, 2)});
+  check("linear", [](const auto& v) { return linear(v[0], v[1], v[2]); },
+        {random_tensor({6, 5}, 3), random_tensor({4, 5}, 4), random_tensor({4}, 5)});
+  check("cdist", [](const auto& v) { return cdist(v[0], v[1]); },
+        {random_tensor({5, 3}, 6), random_tensor({4, 3}, 7)});
+  check("det3", [](const auto& v) { return det3(v[0]); }, {random_tensor({2, 3, 3}, 8)});
+  check("svd3", [](const auto& v) { return svd3(v[0]).S; },
+        {with_singular_values({3, 1.5, 0.5}, 9)});
+  check("kabsch_rotation", [](const auto& v) { return kabsch_rotation(v[0]); },
+        {with_singular_values({3, 2, 1}, 10)});
+  check("conv2d", [](const auto& v) { return conv2d(v[0], v[1], v[2], 2, 1); },
+        {random_tensor({2, 3, 7, 6}, 11), random_tensor({4, 3, 3, 3}, 12), random_tensor({4}, 13)});
+  check("upsample_bilinear_at",
+        [](const auto& v) {
+          return upsample_bilinear_at(v[0], 2, {0, 9, 9, 47});
+        },
+        {random_tensor({2, 3, 4}, 14)});
   for (const char* name : op_names()) EXPECT_TRUE(covered.contains(name)) << name;
 }
 
