@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
+#include "autograd/ops.h"
 #include "core/errors.h"
 
 namespace sixpack::autograd {
@@ -150,6 +152,22 @@ std::string check_accumulation(const GradFunction& f, const Grads& inputs,
   return "";
 }
 
+// "" or the first op of `ops` (leaves aside) that op_names() does not list.
+std::string unlisted_op(const std::set<std::string>& ops) {
+  const std::vector<const char*>& listed = op_names();
+  for (const std::string& op : ops) {
+    const bool known =
+        op == "leaf" || std::ranges::any_of(listed, [&](const char* name) { return op == name; });
+    if (!known) {
+      return fmt::format(
+          "the graph has op '{}', which autograd::op_names() does not list: add it there, so "
+          "that op_coverage_test requires a GRADCHECK_OP for it",
+          op);
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 Tensor<double> random_tensor(const Shape& shape, uint64_t seed, double lo, double hi) {
@@ -166,6 +184,8 @@ GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double
   const Grads analytic = analytic_grads(f, inputs, upstream, nullptr, &ops);
   GradcheckResult result = compare_with_numeric(f, inputs, upstream, analytic, options);
   result.ops = std::move(ops);
+  if (result.ok && !options.allow_unlisted_ops) result.message = unlisted_op(result.ops);
+  result.ok = result.message.empty();
   if (result.ok) result.message = check_accumulation(f, inputs, upstream, analytic, rng);
   result.ok = result.message.empty();
   return result;

@@ -17,6 +17,10 @@ struct GradcheckOptions {
   // The check fails when every numeric gradient is below this: with gradients that small, atol
   // passes any analytic gradient, zero included. 0 where a zero gradient is what is expected.
   double min_gradient = 1e-4;
+  // The check fails when f's graph has an op that op_names() does not list: op_coverage_test
+  // requires a GRADCHECK_OP for every listed op, so an unlisted one would go unchecked. Only
+  // tests of the checker itself, with ops made up for the purpose, set this.
+  bool allow_unlisted_ops = false;
 };
 
 struct GradcheckResult {
@@ -34,7 +38,7 @@ using GradFunction = std::function<Var<double>(const std::vector<Var<double>>&)>
 // gradient is added to, not overwritten) and repeatability (backward twice, by re-running f,
 // gives the same gradients). `message` names the input, the element and both values.
 // Criterion: |analytic - numeric| <= atol + rtol * |numeric| (PyTorch's gradcheck), and some
-// |numeric| >= min_gradient.
+// |numeric| >= min_gradient. Every op of f's graph must be in op_names().
 // Clears this thread's double tape first.
 GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double>>& inputs,
                           const GradcheckOptions& options = {});

@@ -1,4 +1,5 @@
-// The gradient checker itself must catch wrong, overwriting and missing gradients.
+// The gradient checker itself must catch wrong, overwriting and missing gradients, and ops
+// that op_names() does not list.
 #include "autograd/gradcheck.h"
 
 #include <gmock/gmock.h>
@@ -13,6 +14,15 @@ namespace sixpack::autograd {
 namespace {
 
 using ::testing::HasSubstr;
+
+// These tests check the checker with an op made up for them, "square", which op_names() does
+// not list.
+GradcheckOptions made_up_ops_allowed(double min_gradient = GradcheckOptions{}.min_gradient) {
+  GradcheckOptions options;
+  options.allow_unlisted_ops = true;
+  options.min_gradient = min_gradient;
+  return options;
+}
 
 // x^2 with a backward that adds factor * x * g, assigning instead of adding when `overwrite`.
 Var<double> square_with(const Var<double>& x, double factor, bool overwrite) {
@@ -30,7 +40,7 @@ Var<double> square_with(const Var<double>& x, double factor, bool overwrite) {
 
 TEST(Gradcheck, PassesCorrectGradient) {
   const auto f = [](const std::vector<Var<double>>& v) { return square_with(v[0], 2, false); };
-  const GradcheckResult r = gradcheck(f, {random_tensor({2, 3}, 1)});
+  const GradcheckResult r = gradcheck(f, {random_tensor({2, 3}, 1)}, made_up_ops_allowed());
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_LT(r.max_abs_error, 1e-8);
 }
@@ -39,7 +49,7 @@ TEST(Gradcheck, NamesInputElementAndValuesOfWrongGradient) {
   // Input 0 is unused (zero gradient, correctly); input 1 gets half its true gradient.
   const auto f = [](const std::vector<Var<double>>& v) { return square_with(v[1], 1, false); };
   const Tensor<double> x({2, 2}, {0.5, -0.25, 1.0, 2.0});
-  const GradcheckResult r = gradcheck(f, {random_tensor({3}, 2), x});
+  const GradcheckResult r = gradcheck(f, {random_tensor({3}, 2), x}, made_up_ops_allowed());
   EXPECT_FALSE(r.ok);
   EXPECT_THAT(r.message, HasSubstr("input 1 element [0, 0]"));
   EXPECT_THAT(r.message, HasSubstr("analytic"));
@@ -49,7 +59,7 @@ TEST(Gradcheck, NamesInputElementAndValuesOfWrongGradient) {
 
 TEST(Gradcheck, CatchesOverwrittenGradient) {
   const auto f = [](const std::vector<Var<double>>& v) { return square_with(v[0], 2, true); };
-  const GradcheckResult r = gradcheck(f, {random_tensor({4}, 3)});
+  const GradcheckResult r = gradcheck(f, {random_tensor({4}, 3)}, made_up_ops_allowed());
   EXPECT_FALSE(r.ok);
   EXPECT_THAT(r.message, HasSubstr("not accumulated"));
 }
@@ -68,22 +78,32 @@ TEST(Gradcheck, FailsWhenEveryGradientIsTooSmallToJudge) {
   // 1e-7 * x^2 with no backward at all: atol alone would pass its zero gradient.
   const auto f = [](const std::vector<Var<double>>& v) { return square_with(v[0], 0, false); };
   const auto tiny = [&](const std::vector<Var<double>>& v) { return scale(f(v), 1e-7); };
-  const GradcheckResult r = gradcheck(tiny, {random_tensor({3}, 5)});
+  const GradcheckResult r = gradcheck(tiny, {random_tensor({3}, 5)}, made_up_ops_allowed());
   EXPECT_FALSE(r.ok);
   EXPECT_THAT(r.message, HasSubstr("too small"));
   EXPECT_LT(r.max_abs_numeric, 1e-6);
-  GradcheckOptions zero_expected;
-  zero_expected.min_gradient = 0;
-  EXPECT_TRUE(gradcheck(tiny, {random_tensor({3}, 5)}, zero_expected).ok);
+  EXPECT_TRUE(gradcheck(tiny, {random_tensor({3}, 5)}, made_up_ops_allowed(0)).ok);
 }
 
 TEST(Gradcheck, NamesTheOpsOfTheGraph) {
   const auto f = [](const std::vector<Var<double>>& v) {
     return add(square_with(v[0], 2, false), v[1]);
   };
-  const GradcheckResult r = gradcheck(f, {random_tensor({3}, 6), random_tensor({3}, 7)});
+  const GradcheckResult r =
+      gradcheck(f, {random_tensor({3}, 6), random_tensor({3}, 7)}, made_up_ops_allowed());
   EXPECT_TRUE(r.ok) << r.message;
   EXPECT_EQ(r.ops, (std::set<std::string>{"add", "square", "leaf"}));
+}
+
+TEST(Gradcheck, FailsOnAnOpThatOpNamesDoesNotList) {
+  // Its gradient is right, but op_coverage_test would never ask for a check of "square".
+  const auto f = [](const std::vector<Var<double>>& v) {
+    return add(square_with(v[0], 2, false), v[1]);
+  };
+  const GradcheckResult r = gradcheck(f, {random_tensor({3}, 6), random_tensor({3}, 7)});
+  EXPECT_FALSE(r.ok);
+  EXPECT_THAT(r.message, HasSubstr("op 'square'"));
+  EXPECT_THAT(r.message, HasSubstr("op_names()"));
 }
 
 TEST(Gradcheck, RandomTensorIsSeededAndInRange) {
