@@ -1,7 +1,7 @@
-seed: 10  # master seed: instances, pairs, weights, order
+seed: 13  # master seed: instances, pairs, weights, order
 run:
-  name: "mug_c10"  # run directory name under run.root
-  root: "runs/s12/na"  # folder holding run directories
+  name: "mug_c13"  # run directory name under run.root
+  root: "runs/s13/na"  # folder holding run directories
 data:
   category: "mug"  # category trained
   instances:
@@ -34,7 +34,7 @@ model:
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: "runs/s12/na/mug_c9/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  init: "runs/s12/na/mug_c12/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
