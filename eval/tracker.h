@@ -53,7 +53,9 @@ struct TrackerOptions {
   // Smoothing the pose itself (measurement gain < 1) only lagged: 1 stays.
   double measurement_gain = 1.0;
   double velocity_gain = 0.05;
-  bool candidate_search = false;  // the released code's 27 translation candidates per frame
+  // The released code's 27 translation candidates per frame. On the validation sequences it
+  // changed nothing (-0.5 points 5°5cm over camera, laptop and mug) at 27 network passes a frame.
+  bool candidate_search = false;
   // The keypoints the next frame is matched against are renewed once the view has changed by
   // more than this since they were seen: 0 renews every frame (the paper's consecutive frames),
   // 360 never (the released code's frame-0 reference), in between a keyframe chain. On the
