@@ -184,9 +184,11 @@ GradcheckResult gradcheck(const GradFunction& f, const std::vector<Tensor<double
   const Grads analytic = analytic_grads(f, inputs, upstream, nullptr, &ops);
   GradcheckResult result = compare_with_numeric(f, inputs, upstream, analytic, options);
   result.ops = std::move(ops);
+  // A check runs only while the ones before it pass: the message names the first failure.
   if (result.ok && !options.allow_unlisted_ops) result.message = unlisted_op(result.ops);
-  result.ok = result.message.empty();
-  if (result.ok) result.message = check_accumulation(f, inputs, upstream, analytic, rng);
+  if (result.message.empty()) {
+    result.message = check_accumulation(f, inputs, upstream, analytic, rng);
+  }
   result.ok = result.message.empty();
   return result;
 }
