@@ -397,18 +397,15 @@ TEST(DenseOps, FloatMatchesDouble) {
   check("minimum", [](const auto& v) { return minimum(v[0], v[1]); }, {a, b});
   check("maximum", [](const auto& v) { return maximum(v[0], v[1]); }, {a, b});
   check("atan2", [](const auto& v) { return atan2(v[0], v[1]); }, {a, b});
-  const auto unary = [&](const char* op, const auto& g, const Tensor<double>& x) {
-    check(op, [&](const auto& v) { return g(v[0]); }, {x});
-  };
-  // UNARY(op, input, expression of x); c(v) is the constant v in x's precision.
-#define UNARY(op, input, ...)                                                            \
-  unary(                                                                                 \
-      op,                                                                                \
-      [](const auto& x) {                                                                \
-        [[maybe_unused]] const auto c = [](double v) { return Scalar<decltype(x)>(v); }; \
-        return __VA_ARGS__;                                                              \
-      },                                                                                 \
-      input)
+  // UNARY(op, input, expression of x, the one input); c(k) is the constant k in x's precision.
+#define UNARY(op, input, ...)                                                              \
+  check(op,                                                                                \
+        [](const auto& v) {                                                                \
+          const auto& x = v[0];                                                            \
+          [[maybe_unused]] const auto c = [](double k) { return Scalar<decltype(x)>(k); }; \
+          return __VA_ARGS__;                                                              \
+        },                                                                                 \
+        {input})
   UNARY("scale", a, scale(x, c(-2.5)));
   UNARY("add_scalar", a, add_scalar(x, c(0.7)));
   UNARY("relu", a, relu(x));
