@@ -50,6 +50,12 @@ Var<T> apply_conv(const ParameterLookup<T>& params, const std::string& name, con
   return autograd::conv2d(x, params(name + ".weight"), params(name + ".bias"), stride, padding);
 }
 
+template <typename T>
+Var<T> colour_activation(const NetConfig& config, const Var<T>& x) {
+  if (config.colour_slope == 0) return autograd::relu(x);
+  return autograd::leaky_relu(x, static_cast<T>(config.colour_slope));
+}
+
 #define SIXPACK_INSTANTIATE(T)                                                                    \
   template void add_linear(autograd::ParameterStore<T>&, const std::string&, int64_t, int64_t,    \
                            std::mt19937_64&);                                                     \
@@ -57,7 +63,8 @@ Var<T> apply_conv(const ParameterLookup<T>& params, const std::string& name, con
                          std::mt19937_64&);                                                       \
   template Var<T> apply_linear(const ParameterLookup<T>&, const std::string&, const Var<T>&);     \
   template Var<T> apply_conv(const ParameterLookup<T>&, const std::string&, const Var<T>&, int,   \
-                             int);
+                             int);                                                                \
+  template Var<T> colour_activation(const NetConfig&, const Var<T>&);
 SIXPACK_INSTANTIATE(float)
 SIXPACK_INSTANTIATE(double)
 #undef SIXPACK_INSTANTIATE

@@ -10,6 +10,7 @@
 
 #include "autograd/parameters.h"
 #include "autograd/variable.h"
+#include "models/net_config.h"
 
 namespace sixpack::models {
 
@@ -35,5 +36,10 @@ Var<T> apply_linear(const ParameterLookup<T>& params, const std::string& name, c
 template <typename T>
 Var<T> apply_conv(const ParameterLookup<T>& params, const std::string& name, const Var<T>& x,
                   int stride, int padding);
+
+// The colour path's activation (RGB encoder convs, fusion col1 and col2): ReLU, or a leaky ReLU
+// of negative slope NetConfig::colour_slope.
+template <typename T>
+Var<T> colour_activation(const NetConfig& config, const Var<T>& x);
 
 }  // namespace sixpack::models

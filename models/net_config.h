@@ -12,6 +12,10 @@ struct NetConfig {
   // Divides every hidden width (CNN 32..128, fusion 64..640, heads 90); > 1 only for small
   // networks in tests.
   int width_divisor = 1;
+  // Negative slope of the colour path's activations (RGB encoder convs, fusion col1 and col2). 0
+  // is DenseFusion's ReLU, with which a whole colour layer can die: then no colour reaches the
+  // keypoints and no gradient the RGB encoder.
+  double colour_slope = 0.0;
 
   int width(int channels) const {
     return channels / width_divisor > 0 ? channels / width_divisor : 1;

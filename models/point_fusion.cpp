@@ -18,12 +18,13 @@ void add_point_fusion(autograd::ParameterStore<T>& store, const NetConfig& confi
 }
 
 template <typename T>
-Var<T> point_fusion(const ParameterLookup<T>& params, const Var<T>& points, const Var<T>& colour) {
+Var<T> point_fusion(const ParameterLookup<T>& params, const NetConfig& config, const Var<T>& points,
+                    const Var<T>& colour) {
   using autograd::relu;
   const Var<T> geo1 = relu(apply_linear(params, "fusion.geo1", points));
-  const Var<T> col1 = relu(apply_linear(params, "fusion.col1", colour));
+  const Var<T> col1 = colour_activation(config, apply_linear(params, "fusion.col1", colour));
   const Var<T> geo2 = relu(apply_linear(params, "fusion.geo2", geo1));
-  const Var<T> col2 = relu(apply_linear(params, "fusion.col2", col1));
+  const Var<T> col2 = colour_activation(config, apply_linear(params, "fusion.col2", col1));
   const Var<T> stage1 = autograd::concat<T>({geo1, col1}, 1);
   const Var<T> stage2 = autograd::concat<T>({geo2, col2}, 1);
   const Var<T> mixed = relu(apply_linear(params, "fusion.mix", stage2));
@@ -36,9 +37,9 @@ template void add_point_fusion(autograd::ParameterStore<float>&, const NetConfig
                                std::mt19937_64&);
 template void add_point_fusion(autograd::ParameterStore<double>&, const NetConfig&,
                                std::mt19937_64&);
-template Var<float> point_fusion(const ParameterLookup<float>&, const Var<float>&,
+template Var<float> point_fusion(const ParameterLookup<float>&, const NetConfig&, const Var<float>&,
                                  const Var<float>&);
-template Var<double> point_fusion(const ParameterLookup<double>&, const Var<double>&,
-                                  const Var<double>&);
+template Var<double> point_fusion(const ParameterLookup<double>&, const NetConfig&,
+                                  const Var<double>&, const Var<double>&);
 
 }  // namespace sixpack::models

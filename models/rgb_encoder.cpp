@@ -43,7 +43,7 @@ Var<T> rgb_point_features(const ParameterLookup<T>& params, const NetConfig& con
               core::shape_string(rgb.shape()), s, s);
   Var<T> x = autograd::constant(rgb.reshaped({1, 3, s, s}));
   for (size_t i = 0; i < kStages.size(); ++i) {
-    x = autograd::relu(apply_conv(params, conv_name(i), x, kStages[i].stride, 1));
+    x = colour_activation(config, apply_conv(params, conv_name(i), x, kStages[i].stride, 1));
   }
   // [1, F, S/4, S/4] -> [F, S/4, S/4], upsampled to the crop at the points' pixels only: [N, F].
   x = autograd::reshape(apply_conv(params, "rgb.project", x, 1, 0),

@@ -34,7 +34,7 @@ Var<T> anchor_features(const ParameterLookup<T>& params, const NetConfig& config
     const Var<T> p = autograd::constant(points);
     const Var<T> weights =
         autograd::softmax(autograd::neg(autograd::cdist(autograd::constant(anchors), p)), 1);
-    return autograd::matmul(weights, point_fusion(params, p, colour));  // [N, M] x [M, C]
+    return autograd::matmul(weights, point_fusion(params, config, p, colour));  // [N, M] x [M, C]
   }
   // Released-code variant: every anchor sees the cloud re-centred on itself, x_j - a_i.
   core::Tensor<T> rel({n * m, 3});
@@ -48,7 +48,7 @@ Var<T> anchor_features(const ParameterLookup<T>& params, const NetConfig& config
   const Var<T> r = autograd::constant(rel);
   const Var<T> weights =
       autograd::softmax(autograd::neg(autograd::reshape(autograd::norm(r, 1), {n, 1, m})), 2);
-  const Var<T> phi = point_fusion(params, r, autograd::index_select(colour, 0, repeat));
+  const Var<T> phi = point_fusion(params, config, r, autograd::index_select(colour, 0, repeat));
   const Var<T> pooled = autograd::matmul(weights, autograd::reshape(phi, {n, m, -1}));
   return autograd::reshape(pooled, {n, -1});  // [N, 1, C] -> [N, C]
 }

@@ -33,6 +33,9 @@ core::ConfigSchema make_schema() {
   s.add_double("data.motion.max_translation", 0.05, 0, 1, "relative motion: U(+-t) per axis, m");
   s.add_double("data.prior_jitter", 0.02, 0, 0.5, "prior = GT + U(+-j) per axis, metres");
   s.add_double("data.prior_rotation_deg", 18, 0, 180, "prior turned by Euler U(+-a) per axis");
+  s.add_double("data.look_jitter", 0.04, 0, 1,
+               "camera's look-at point: the target's centre + U(+-j) per axis, metres (larger: "
+               "the target off the image centre and cut by its border, as in the sequences)");
   s.add_int("frame.num_points", 500, 8, 100000, "M: points sampled in the search cube");
   s.add_int("frame.min_points", 50, 1, 100000, "fewer observed points: no object here");
   s.add_int("frame.anchor_grid", 5, 1, 15, "G: G^3 anchors (1: the no-anchor ablation)");
@@ -42,6 +45,8 @@ core::ConfigSchema make_schema() {
   s.add_int("model.rgb_features", 32, 1, 512, "per-pixel colour feature size");
   s.add_bool("model.recentred_pooling", false, "released code's re-centred pooling (ablation)");
   s.add_int("model.width_divisor", 1, 1, 64, "divides hidden widths (tests only)");
+  s.add_double("model.colour_slope", 0, 0, 1,
+               "negative slope of the colour path's activations (0: ReLU, whose layers can die)");
   s.add_string("model.init", "", {},
                "weights (.safetensors) a new run starts from, e.g. to train a model longer "
                "(empty: random weights from seed)");
@@ -103,6 +108,7 @@ models::NetConfig net_config(const core::Config& c) {
   n.num_keypoints = static_cast<int>(c.get_int("model.num_keypoints"));
   n.recentred_pooling = c.get_bool("model.recentred_pooling");
   n.width_divisor = static_cast<int>(c.get_int("model.width_divisor"));
+  n.colour_slope = c.get_double("model.colour_slope");
   return n;
 }
 
@@ -124,6 +130,7 @@ data::PairConfig pair_config(const core::Config& c, const std::string& split) {
   p.max_translation = c.get_double("data.motion.max_translation");
   p.prior_jitter = c.get_double("data.prior_jitter");
   p.prior_rotation = c.get_double("data.prior_rotation_deg") * std::numbers::pi / 180.0;
+  p.scene.look_jitter = c.get_double("data.look_jitter");
   return p;
 }
 

@@ -87,7 +87,7 @@ void BM_PointFusion(benchmark::State& state) {
   const core::PreparedFrame& frame = default_pair().frames[1];
   const Var<float> points = autograd::constant(frame.points);
   const Var<float> colour = autograd::parameter(core::Tensor<float>({500, 32}, 0.1f));
-  run_part(state, [&] { return point_fusion(lookup(net), points, colour); });
+  run_part(state, [&] { return point_fusion(lookup(net), net.config(), points, colour); });
 }
 BENCHMARK(BM_PointFusion)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

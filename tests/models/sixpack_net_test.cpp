@@ -124,6 +124,41 @@ TEST(SixPackNet, RecentredVariantSharesParametersButDiffers) {
             1e-6);
 }
 
+// A colour layer whose units are all negative for every input (a large negative bias) is dead
+// under ReLU: the output ignores the image and the RGB encoder gets no gradient. With a negative
+// slope both come back.
+TEST(SixPackNet, ColourSlopeKeepsADeadColourLayerAlive) {
+  const core::PreparedFrame frame = small_frame();
+  core::PreparedFrame black = frame;
+  black.rgb.fill(0);
+  for (double slope : {0.0, 0.01}) {
+    NetConfig config = small_config();
+    config.colour_slope = slope;
+    SixPackNet<double> net(config, 5);
+    autograd::Var<double> bias = net.parameters().get("fusion.col1.bias");
+    bias.mutable_value().fill(-1e3);
+    {
+      autograd::NoGradGuard guard;
+      const double change = max_difference(net.forward(frame).keypoints.value(),
+                                           net.forward(black).keypoints.value());
+      if (slope == 0) {
+        EXPECT_EQ(change, 0.0);
+      } else {
+        EXPECT_GT(change, 1e-9);
+      }
+    }
+    net.parameters().zero_grad();
+    autograd::backward(autograd::sum(net.forward(frame).keypoints));
+    const double encoder_grad =
+        net.parameters().get("rgb.project.weight").grad().array().abs().maxCoeff();
+    if (slope == 0) {
+      EXPECT_EQ(encoder_grad, 0.0);
+    } else {
+      EXPECT_GT(encoder_grad, 1e-9);
+    }
+  }
+}
+
 TEST(SixPackNet, FloatAgreesWithDouble) {
   const SixPackNet<float> f(small_config(), 8);
   const SixPackNet<double> d(small_config(), 8);

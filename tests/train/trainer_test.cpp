@@ -218,6 +218,17 @@ TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
   EXPECT_THROW(train(smoke(root, "run"), options), core::Error);
 }
 
+TEST(TrainConfig, FramingAndColourSlopeReachTheirSettings) {
+  const core::Config defaults = core::Config::defaults(train_schema(), {});
+  EXPECT_DOUBLE_EQ(pair_config(defaults, "train").scene.look_jitter,
+                   data::SceneSettings{}.look_jitter);
+  EXPECT_EQ(net_config(defaults).colour_slope, 0.0);
+  const core::Config set =
+      core::Config::defaults(train_schema(), {"data.look_jitter=0.2", "model.colour_slope=0.01"});
+  EXPECT_DOUBLE_EQ(pair_config(set, "val").scene.look_jitter, 0.2);
+  EXPECT_DOUBLE_EQ(net_config(set).colour_slope, 0.01);
+}
+
 TEST(LearningRate, ConstantOrCosineFromLrToLrMin) {
   const auto lr = [](const std::vector<std::string>& overrides, int64_t step) {
     return scheduled_lr(core::Config::defaults(train_schema(), overrides), step, 101);
