@@ -129,8 +129,8 @@ TEST(SixPackNet, RecentredVariantSharesParametersButDiffers) {
 // slope both come back.
 TEST(SixPackNet, ColourSlopeKeepsADeadColourLayerAlive) {
   const core::PreparedFrame frame = small_frame();
-  core::PreparedFrame black = frame;
-  black.rgb.fill(0);
+  core::PreparedFrame flat = frame;  // the same points under a uniform image
+  flat.rgb.fill(0);
   for (double slope : {0.0, 0.01}) {
     NetConfig config = small_config();
     config.colour_slope = slope;
@@ -139,8 +139,8 @@ TEST(SixPackNet, ColourSlopeKeepsADeadColourLayerAlive) {
     bias.mutable_value().fill(-1e3);
     {
       autograd::NoGradGuard guard;
-      const double change = max_difference(net.forward(frame).keypoints.value(),
-                                           net.forward(black).keypoints.value());
+      const double change =
+          max_difference(net.forward(frame).keypoints.value(), net.forward(flat).keypoints.value());
       if (slope == 0) {
         EXPECT_EQ(change, 0.0);
       } else {
