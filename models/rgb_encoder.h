@@ -1,7 +1,7 @@
 #pragma once
-// Colour features per point: a small CNN on the crop (five 3x3 convs with ReLU, two of stride 2),
-// a 1x1 projection to `rgb_features`, bilinear upsampling x4 back to S x S, then each point
-// takes the feature at its pixel.
+// Colour features per point: a small CNN on the crop (five 3x3 convs, two of stride 2, each
+// followed by colour_activation: ReLU by default), a 1x1 projection to `rgb_features`, bilinear
+// upsampling x4 back to S x S, then each point takes the feature at its pixel.
 #include <cstdint>
 #include <vector>
 
