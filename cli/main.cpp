@@ -17,6 +17,7 @@
 #include "data/sequence_reader.h"
 #include "data/sequences.h"
 #include "eval/compare.h"
+#include "eval/cube_sensitivity.h"
 #include "eval/eval_config.h"
 #include "eval/evaluation.h"
 #include "eval/model_loader.h"
@@ -160,6 +161,40 @@ int run_track(const std::string& weights, const std::string& sequence, int insta
   return 0;
 }
 
+// Every `every`-th frame of the model's category's instances in the scenes under `root`.
+int run_sensitivity(const std::string& weights, const std::string& root, int every) {
+  const eval::LoadedModel model = eval::load_model(weights);
+  const data::Category& category = data::category_by_name(model.category);
+  std::vector<eval::GtView> views;
+  std::optional<core::Intrinsics> intrinsics;
+  for (const std::string& dir : data::list_sequences(root)) {
+    const data::SequenceReader reader(dir);
+    const core::Intrinsics& k = reader.intrinsics();
+    core::check(!intrinsics || k == *intrinsics,
+                "{}: its camera differs from the first scene's; probe one scene at a time", dir);
+    intrinsics = k;
+    for (size_t i = 0; i < reader.instances().size(); ++i) {
+      if (reader.instances()[i].category_id != category.id) continue;
+      for (int f = 0; f < reader.size(); f += every) {
+        data::SequenceFrame frame = reader.frame(f);
+        views.push_back({std::move(frame.rgb), std::move(frame.depth), frame.instances[i].pose,
+                         frame.instances[i].extents});
+      }
+    }
+  }
+  core::check(!views.empty(), "{}: no instance of '{}' (the model's category)", root,
+              model.category);
+  data::FrameSettings settings = model.settings;
+  settings.stratified = eval::TrackerOptions{}.stratified;
+  eval::CubeProbe probe;
+  probe.symmetric = category.symmetric;
+  const auto rows = eval::cube_sensitivity(
+      eval::network_detector(*model.net, settings, *intrinsics, probe.seed), views, probe);
+  fmt::print("{} model {}, {} views of {}:\n\n{}", model.category, model.source, views.size(), root,
+             eval::format_sensitivity(rows));
+  return 0;
+}
+
 }  // namespace
 
 // Only CLI11's construction errors (a bug in the option table) can escape before the try below.
@@ -227,6 +262,17 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
 
+  std::string sequences_root;
+  int every = 60;
+  auto* sensitivity_cmd = app.add_subcommand(
+      "sensitivity", "how much a model's keypoints follow the search cube instead of the object");
+  sensitivity_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
+  sensitivity_cmd->add_option("--sequences", sequences_root, "folder of NOCS-layout scenes")
+      ->required();
+  sensitivity_cmd->add_option("--every", every, "probe every N-th frame")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+
   auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
   render_cmd->add_option("--mesh", mesh, "OBJ/PLY/STL/OFF/glTF file")->required();
   render_cmd->add_option("--pose", pose, "camera from object: 'R | t' (12 numbers) or 4x4 (16)")
@@ -261,6 +307,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       track_options.temporal = !no_temporal;
       return run_track(weights, sequence, instance, init_pose, out, track_options);
     }
+    if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);
     if (*render_cmd) return run_render(mesh, pose, intrinsics, out);
     if (*make_cmd) return run_data_make(config_path, overrides, out, pairs);
     if (*seq_cmd) return run_data_sequences(config_path, overrides);

@@ -10,6 +10,8 @@ struct Intrinsics {
   double fx = 591.0125, fy = 590.16775, cx = 322.525, cy = 244.11084;
   int width = 640, height = 480;
 
+  bool operator==(const Intrinsics&) const = default;
+
   Eigen::Vector2d project(const Eigen::Vector3d& p) const {
     return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
   }

@@ -81,6 +81,13 @@ TEST_F(CliTest, MissingMeshIsAnErrorNamingIt) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+TEST_F(CliTest, SensitivityNamesAMissingCheckpoint) {
+  const Outcome o = run("sensitivity --checkpoint " + (dir / "none.safetensors").string() +
+                        " --sequences " + dir.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("none.safetensors"), std::string::npos) << o.output;
+}
+
 TEST_F(CliTest, CompareTablesTwoReportsAndNamesABadOne) {
   const std::string report =
       write("report.json",

@@ -1,0 +1,52 @@
+#pragma once
+// How much a keypoint detector's output follows its search cube instead of the object. The
+// tracker places the cube at its last estimate, so keypoints that follow the cube turn an error
+// of the estimate into an error of the next measurement: with `follow` near 1 a wrong pose holds
+// itself. For each GT view: reference keypoints with the cube at the GT pose; then the cube
+// turned (or shifted) by a known amount, keypoints again, and the pose measured from them by
+// Kabsch against the reference, as the tracker measures it.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "core/se3.h"
+#include "eval/tracker.h"
+
+namespace sixpack::eval {
+
+struct GtView {
+  cv::Mat rgb, depth;  // CV_8UC3 RGB, CV_32F metres
+  core::Pose pose;     // camera from object
+  Eigen::Vector3d extents = Eigen::Vector3d::Ones();
+};
+
+struct CubeProbe {
+  std::vector<double> turns_deg = {0, 5, 10, 18, 30, 60, 90};  // cube turned about its centre
+  std::vector<double> shifts_cm = {1, 2, 4};                   // cube moved
+  int directions = 4;      // random axes (turns) and directions (shifts) per view and size
+  bool symmetric = false;  // rotation error as the angle between y axes (bottle, bowl, can)
+  uint64_t seed = 7;
+};
+
+struct SensitivityRow {
+  bool shift = false;  // false: a turn of `size` degrees; true: a shift of `size` cm
+  double size = 0;
+  // The measured pose's error along the cube's perturbation, as a fraction of it: 0 = the
+  // keypoints ignore where the cube is, 1 = they move with it. 0 for size 0.
+  double follow = 0;
+  double rotation_error_deg = 0;    // mean, of the measured pose
+  double translation_error_cm = 0;  // mean
+  int samples = 0;                  // measurements (views where the cube held enough points)
+};
+
+// One row per entry of probe.turns_deg, then of probe.shifts_cm. The size-0 turn measures the
+// detector's sampling noise alone (the same cube, new points).
+std::vector<SensitivityRow> cube_sensitivity(const KeypointDetector& detector,
+                                             const std::vector<GtView>& views,
+                                             const CubeProbe& probe);
+
+// A markdown table of the rows.
+std::string format_sensitivity(const std::vector<SensitivityRow>& rows);
+
+}  // namespace sixpack::eval
