@@ -120,8 +120,11 @@ std::optional<core::TrainingPair> PairGenerator::attempt(std::mt19937_64& rng) {
   pair.extents = target.mesh.bounds().sizes().cast<double>();
   pair.surface_samples = target.surface;
   pair.gt_pose[0] = camera0 * layout.objects[0].world_from_object;
-  const core::Pose delta = core::Pose::from_euler(uniform_vector(config_.max_rotation, rng),
-                                                  uniform_vector(config_.max_translation, rng));
+  core::Pose delta = core::Pose::from_euler(uniform_vector(config_.max_rotation, rng),
+                                            uniform_vector(config_.max_translation, rng));
+  // Drawn only when asked for, so pairs without still ones keep their random stream.
+  if (config_.still_probability > 0 && Uniform(0, 1)(rng) < config_.still_probability)
+    delta = core::Pose::identity();
   pair.gt_pose[1] = apply_relative_motion(pair.gt_pose[0], delta);
   const bool camera_moves = Uniform(0, 1)(rng) < config_.camera_motion_probability;
 

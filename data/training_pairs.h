@@ -42,6 +42,9 @@ struct PairConfig {
   double camera_motion_probability = 0.5;         // else the object moves
   double prior_jitter = 0.02;                     // prior = GT + U(+-jitter) per axis, metres
   double prior_rotation = std::numbers::pi / 10;  // prior turned by Euler U(+-max) per axis
+  // Share of still pairs: frame 1 is the same view again (new sensor noise, colour jitter and
+  // prior), so the only thing that differs between the frames is where the search cube sits.
+  double still_probability = 0;
   int surface_samples = 1000;
   int max_attempts = 50;  // re-draws (object hidden, out of view) before giving up
   int mesh_cache = 64;    // instance meshes kept per generator

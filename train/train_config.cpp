@@ -31,6 +31,9 @@ core::ConfigSchema make_schema() {
   s.add_double("data.point_noise", 0.003, 0, 0.1, "Gaussian point noise, metres");
   s.add_double("data.motion.max_angle_deg", 18, 0, 180, "relative motion: Euler U(+-a) per axis");
   s.add_double("data.motion.max_translation", 0.05, 0, 1, "relative motion: U(+-t) per axis, m");
+  s.add_double("data.still_probability", 0, 0, 1,
+               "share of still pairs: the same view twice, only the search cube placed anew (the "
+               "keypoints must not follow the cube)");
   s.add_double("data.prior_jitter", 0.02, 0, 0.5, "prior = GT + U(+-j) per axis, metres");
   s.add_double("data.prior_rotation_deg", 18, 0, 180, "prior turned by Euler U(+-a) per axis");
   s.add_double("data.look_jitter", 0.04, 0, 1,
@@ -128,6 +131,8 @@ data::PairConfig pair_config(const core::Config& c, const std::string& split) {
   p.depth_noise.enabled = c.get_bool("data.depth_noise");
   p.max_rotation = c.get_double("data.motion.max_angle_deg") * std::numbers::pi / 180.0;
   p.max_translation = c.get_double("data.motion.max_translation");
+  // Validation pairs stay moving ones, so scores with and without still pairs compare.
+  p.still_probability = p.split == data::Split::kTrain ? c.get_double("data.still_probability") : 0;
   p.prior_jitter = c.get_double("data.prior_jitter");
   p.prior_rotation = c.get_double("data.prior_rotation_deg") * std::numbers::pi / 180.0;
   p.scene.look_jitter = c.get_double("data.look_jitter");

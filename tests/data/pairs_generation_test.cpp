@@ -153,6 +153,19 @@ TEST_F(PairGeneratorTest, PointsLieOnTheInstanceSurfaceUnderTheGtPose) {
     }
 }
 
+TEST_F(PairGeneratorTest, StillPairsShowOneViewThroughTwoCubes) {
+  PairConfig config = small_config(6);
+  config.still_probability = 1;
+  PairGenerator still(config, *renderer);
+  for (int i = 0; i < 2; ++i) {
+    const core::TrainingPair pair = still.make(42, i);
+    EXPECT_EQ(pair.gt_pose[1].matrix(), pair.gt_pose[0].matrix());
+    // Each frame has its own prior, so the cubes differ while the view does not.
+    EXPECT_GT((pair.frames[1].prior.t - pair.frames[0].prior.t).norm(), 1e-6);
+    EXPECT_GT(core::rotation_angle(pair.frames[1].prior.R, pair.frames[0].prior.R), 1e-6);
+  }
+}
+
 TEST_F(PairGeneratorTest, PairIsAPureFunctionOfSeedAndIndex) {
   const std::string dir = temp_dir("pure");
   render::Renderer other_renderer(small_config(6).intrinsics);
