@@ -39,73 +39,78 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   return v.normalized();
 }
 
-// Sums over one row's measurements; follow is the least-squares slope of the error on the
-// perturbation (sum e.p / sum p.p), so perturbations the error cannot show (a turn about a
-// symmetry axis) weigh nothing.
-struct RowSums {
+// One row's measurements. Follow is the least-squares slope of the error on the perturbation
+// (sum e.p / sum p.p), so perturbations the error cannot show (a turn about a symmetry axis)
+// weigh nothing.
+struct Row {
+  bool shift = false;
+  double size = 0;  // degrees or cm
   double error_along = 0, perturbation_squared = 0, rotation = 0, translation = 0;
   int samples = 0;
-};
 
-SensitivityRow finish(const RowSums& s, bool shift, double size) {
-  const double n = std::max(1, s.samples);
-  return {.shift = shift,
-          .size = size,
-          .follow = s.perturbation_squared > 0 ? s.error_along / s.perturbation_squared : 0,
-          .rotation_error_deg = s.rotation / n,
-          .translation_error_cm = s.translation / n,
-          .samples = s.samples};
-}
+  // The GT pose's cube turned about `direction` by `size` degrees, or moved along it `size` cm.
+  core::Pose cube(const core::Pose& gt, const Eigen::Vector3d& direction) const {
+    core::Pose c = gt;
+    if (shift) {
+      c.t += direction * size / 100;
+    } else {
+      c.R = Eigen::AngleAxisd(size * kDegree, direction).toRotationMatrix() * gt.R;
+    }
+    return c;
+  }
+
+  void add(const core::Pose& gt, const core::Pose& cube, const core::Pose& measured,
+           bool symmetric) {
+    if (size > 0) {  // size 0 has nothing to follow: it measures the sampling noise
+      const Eigen::Vector3d pushed =
+          shift ? Eigen::Vector3d(cube.t - gt.t) : turn_vector(gt.R, cube.R, symmetric);
+      const Eigen::Vector3d error =
+          shift ? Eigen::Vector3d(measured.t - gt.t) : turn_vector(gt.R, measured.R, symmetric);
+      error_along += error.dot(pushed);
+      perturbation_squared += pushed.squaredNorm();
+    }
+    rotation += rotation_error_deg(measured, gt, symmetric);
+    translation += (measured.t - gt.t).norm() * 100;
+    ++samples;
+  }
+
+  SensitivityRow finish() const {
+    const double n = std::max(1, samples);
+    return {.shift = shift,
+            .size = size,
+            .follow = perturbation_squared > 0 ? error_along / perturbation_squared : 0,
+            .rotation_error_deg = rotation / n,
+            .translation_error_cm = translation / n,
+            .samples = samples};
+  }
+};
 
 }  // namespace
 
 std::vector<SensitivityRow> cube_sensitivity(const KeypointDetector& detector,
                                              const std::vector<GtView>& views,
                                              const CubeProbe& probe) {
-  const size_t turns = probe.turns_deg.size();
-  std::vector<RowSums> sums(turns + probe.shifts_cm.size());
+  std::vector<Row> rows;
+  for (const double degrees : probe.turns_deg) rows.push_back({.shift = false, .size = degrees});
+  for (const double cm : probe.shifts_cm) rows.push_back({.shift = true, .size = cm});
   std::mt19937_64 rng(probe.seed);
   for (const GtView& view : views) {
     const auto first = detector(view.rgb, view.depth, view.pose, view.extents, false);
     if (!first) continue;
     const Keypoints reference = object_keypoints(*first, view.pose);
-    for (size_t row = 0; row < sums.size(); ++row) {
-      const bool shift = row >= turns;
-      const double size = shift ? probe.shifts_cm[row - turns] : probe.turns_deg[row];
+    for (Row& row : rows) {
       for (int d = 0; d < probe.directions; ++d) {
-        const Eigen::Vector3d direction = random_unit(rng);
-        core::Pose cube = view.pose;
-        if (shift) {
-          cube.t += direction * size / 100;
-        } else {
-          cube.R = Eigen::AngleAxisd(size * kDegree, direction).toRotationMatrix() * view.pose.R;
-        }
+        const core::Pose cube = row.cube(view.pose, random_unit(rng));
         const auto keypoints = detector(view.rgb, view.depth, cube, view.extents, false);
-        if (!keypoints) continue;
-        const core::Pose measured = core::kabsch(reference, *keypoints);
-        RowSums& s = sums[row];
-        if (size > 0) {  // size 0 has nothing to follow: it measures the sampling noise
-          const Eigen::Vector3d pushed = shift ? Eigen::Vector3d(cube.t - view.pose.t)
-                                               : turn_vector(view.pose.R, cube.R, probe.symmetric);
-          const Eigen::Vector3d error = shift
-                                            ? Eigen::Vector3d(measured.t - view.pose.t)
-                                            : turn_vector(view.pose.R, measured.R, probe.symmetric);
-          s.error_along += error.dot(pushed);
-          s.perturbation_squared += pushed.squaredNorm();
-        }
-        s.rotation += rotation_error_deg(measured, view.pose, probe.symmetric);
-        s.translation += (measured.t - view.pose.t).norm() * 100;
-        ++s.samples;
+        if (keypoints)
+          row.add(view.pose, cube, core::kabsch(reference, *keypoints), probe.symmetric);
       }
     }
   }
-  std::vector<SensitivityRow> rows;
-  for (size_t row = 0; row < sums.size(); ++row) {
-    const bool shift = row >= turns;
-    rows.push_back(
-        finish(sums[row], shift, shift ? probe.shifts_cm[row - turns] : probe.turns_deg[row]));
-  }
-  return rows;
+  std::vector<SensitivityRow> out;
+  out.reserve(rows.size());
+  for (const Row& row : rows) out.push_back(row.finish());
+  return out;
 }
 
 std::string format_sensitivity(const std::vector<SensitivityRow>& rows) {
