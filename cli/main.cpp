@@ -184,10 +184,9 @@ int run_sensitivity(const std::string& weights, const std::string& root, int eve
   }
   core::check(!views.empty(), "{}: no instance of '{}' (the model's category)", root,
               model.category);
-  data::FrameSettings settings = model.settings;
-  settings.stratified = eval::TrackerOptions{}.stratified;
   eval::CubeProbe probe;
   probe.symmetric = category.symmetric;
+  const data::FrameSettings settings = eval::tracking_settings(model.settings, {});
   const auto rows = eval::cube_sensitivity(
       eval::network_detector(*model.net, settings, *intrinsics, probe.seed), views, probe);
   fmt::print("{} model {}, {} views of {}:\n\n{}", model.category, model.source, views.size(), root,

@@ -78,13 +78,11 @@ KeypointDetector network_detector(const models::SixPackNet<float>& net,
   };
 }
 
-namespace {
 data::FrameSettings tracking_settings(data::FrameSettings settings, const TrackerOptions& options) {
   if (options.num_points > 0) settings.num_points = options.num_points;
   settings.stratified = options.stratified;
   return settings;
 }
-}  // namespace
 
 KeypointTracker::KeypointTracker(const models::SixPackNet<float>& net,
                                  const data::FrameSettings& settings,

@@ -95,6 +95,10 @@ KeypointDetector network_detector(const models::SixPackNet<float>& net,
                                   const data::FrameSettings& settings,
                                   const core::Intrinsics& intrinsics, uint64_t seed);
 
+// A model's frame settings as the tracker with `options` prepares frames (points per frame,
+// sampling).
+data::FrameSettings tracking_settings(data::FrameSettings settings, const TrackerOptions& options);
+
 class KeypointTracker {
  public:
   // The network's keypoints, points per frame and sampling as the options say.
