@@ -153,9 +153,14 @@ cv::Mat denormalise_crop(const core::Tensor<float>& rgb) {
   return crop;
 }
 
+core::Pose cube_pose(const core::Pose& prior, const FrameSettings& settings) {
+  return settings.cube_turns_with_prior ? prior : core::Pose{Eigen::Matrix3d::Identity(), prior.t};
+}
+
 cv::Rect search_crop(const core::Intrinsics& intrinsics, const core::Pose& prior,
                      const Eigen::Vector3d& extents, const FrameSettings& settings) {
-  const std::optional<Crop> crop = cube_crop(intrinsics, prior, search_scale(extents, settings));
+  const std::optional<Crop> crop =
+      cube_crop(intrinsics, cube_pose(prior, settings), search_scale(extents, settings));
   return crop ? cv::Rect(crop->u0, crop->v0, crop->width(), crop->height()) : cv::Rect();
 }
 
@@ -176,16 +181,17 @@ std::optional<core::PreparedFrame> prepare_frame(const cv::Mat& rgb, const cv::M
               "prepare_frame: num_points, crop_size and extents must be positive");
 
   const double scale = search_scale(extents, settings);
-  const std::optional<Crop> crop = cube_crop(intrinsics, prior, scale);
+  const core::Pose cube_at = cube_pose(prior, settings);
+  const std::optional<Crop> crop = cube_crop(intrinsics, cube_at, scale);
   if (!crop) return std::nullopt;
-  const CubeFrame cube{prior.R.transpose() / scale, prior.R.transpose() * prior.t / scale};
+  const CubeFrame cube{cube_at.R.transpose() / scale, cube_at.R.transpose() * cube_at.t / scale};
   std::vector<int32_t> observed = pixels_in_cube(depth, intrinsics, cube, *crop);
   const int n = static_cast<int>(observed.size());
   if (n < std::max(settings.min_points, 1)) return std::nullopt;
 
   core::PreparedFrame frame;
   frame.scale = scale;
-  frame.prior = prior;
+  frame.prior = cube_at;
   frame.observed_points = n;
   frame.anchors = anchor_grid(settings.anchor_grid);
 

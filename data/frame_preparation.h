@@ -20,6 +20,9 @@ struct FrameSettings {
   int anchor_grid = 5;       // G: anchors form a G^3 grid over [-1, 1]^3 (1: the centre only)
   int crop_size = 64;        // S: the RGB crop is resized to S x S
   double cube_factor = 1.3;  // cube side = cube_factor * the box's longest side
+  // The cube's axes: the prior's (the paper), or the camera's, so that only its centre follows
+  // the prior and the keypoints cannot turn with an estimate that is off.
+  bool cube_turns_with_prior = true;
   double point_noise = 0.0;  // Gaussian noise on the points, metres (std), for training
   // Systematic instead of simple random sampling of the M pixels: every (n/M)-th observed pixel
   // in raster order from a random start. Each pixel is as likely to be chosen as under random
@@ -43,13 +46,17 @@ core::Tensor<float> normalise_crop(const cv::Mat& crop);
 // The inverse for crops made by normalise_crop: exact, since they came from 8-bit values.
 cv::Mat denormalise_crop(const core::Tensor<float>& rgb);
 
+// Where the search cube sits for this prior: centred on it, with the prior's axes or the camera's
+// (settings.cube_turns_with_prior).
+core::Pose cube_pose(const core::Pose& prior, const FrameSettings& settings);
+
 // The image rectangle prepare_frame reads for this prior: the projected search cube clamped to
 // the image; empty when the cube is out of view.
 cv::Rect search_crop(const core::Intrinsics& intrinsics, const core::Pose& prior,
                      const Eigen::Vector3d& extents, const FrameSettings& settings);
 
 // rgb: CV_8UC3 RGB, depth: CV_32FC1 metres (0 = missing), both of the intrinsics' size.
-// prior: camera from object guess; the search cube is centred on it and aligned with it.
+// prior: camera from object guess; the search cube sits at cube_pose(prior, settings).
 // Returns std::nullopt when fewer than settings.min_points depth points fall inside the cube
 // (or the cube is not in view). Throws core::Error on images of the wrong type or size.
 std::optional<core::PreparedFrame> prepare_frame(const cv::Mat& rgb, const cv::Mat& depth,

@@ -44,6 +44,9 @@ core::ConfigSchema make_schema() {
   s.add_int("frame.anchor_grid", 5, 1, 15, "G: G^3 anchors (1: the no-anchor ablation)");
   s.add_int("frame.crop_size", 64, 8, 1024, "S: RGB crop size, a multiple of 4");
   s.add_double("frame.cube_factor", 1.3, 1.0, 4.0, "search cube side / longest box side");
+  s.add_string("frame.cube_axes", "prior", {"prior", "camera"},
+               "the search cube's axes: the prior's (the paper), or the camera's (only the "
+               "cube's centre follows the prior)");
   s.add_int("model.num_keypoints", 8, 2, 64, "K");
   s.add_int("model.rgb_features", 32, 1, 512, "per-pixel colour feature size");
   s.add_bool("model.recentred_pooling", false, "released code's re-centred pooling (ablation)");
@@ -100,6 +103,7 @@ data::FrameSettings frame_settings(const core::Config& c) {
   f.anchor_grid = static_cast<int>(c.get_int("frame.anchor_grid"));
   f.crop_size = static_cast<int>(c.get_int("frame.crop_size"));
   f.cube_factor = c.get_double("frame.cube_factor");
+  f.cube_turns_with_prior = c.get_string("frame.cube_axes") == "prior";
   f.point_noise = c.get_double("data.point_noise");
   return f;
 }

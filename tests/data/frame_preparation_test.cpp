@@ -67,6 +67,29 @@ TEST_F(SphereFixture, PointsLieOnTheNormalisedSphere) {
   EXPECT_EQ(distinct.size(), 500u);  // sampled without replacement
 }
 
+TEST_F(SphereFixture, CubeWithTheCamerasAxesIgnoresThePriorsTurn) {
+  settings.cube_turns_with_prior = false;
+  const cv::Mat rgb = coordinate_image(k);
+  const cv::Mat depth = sphere_depth(k, centre, radius);
+  const core::Pose turned_other_way = core::Pose::from_euler({-0.6, 0.4, 1.1}, centre);
+  std::mt19937_64 same_rng = rng;
+  const auto a = prepare_frame(rgb, depth, k, prior, extents, settings, rng);
+  const auto b = prepare_frame(rgb, depth, k, turned_other_way, extents, settings, same_rng);
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  EXPECT_TRUE(a->prior.R.isIdentity(0.0));
+  EXPECT_EQ(a->prior.t, centre);
+  EXPECT_EQ(a->points.matrix(), b->points.matrix());
+  EXPECT_EQ(a->pixel_index, b->pixel_index);
+  // It is the paper's cube at the prior's centre with the camera's axes.
+  FrameSettings paper = settings;
+  paper.cube_turns_with_prior = true;
+  std::mt19937_64 third_rng{7};
+  const auto c = prepare_frame(rgb, depth, k, core::Pose{Eigen::Matrix3d::Identity(), centre},
+                               extents, paper, third_rng);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(a->points.matrix(), c->points.matrix());
+}
+
 TEST_F(SphereFixture, PixelIndicesPointAtTheSampledPixels) {
   settings.num_points = 300;
   const cv::Mat depth = sphere_depth(k, centre, radius);

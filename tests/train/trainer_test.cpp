@@ -218,18 +218,21 @@ TEST_F(TrainerTest, StartingOverAnExistingRunIsRefused) {
   EXPECT_THROW(train(smoke(root, "run"), options), core::Error);
 }
 
-TEST(TrainConfig, FramingColourSlopeAndStillPairsReachTheirSettings) {
+TEST(TrainConfig, FramingColourSlopeStillPairsAndCubeAxesReachTheirSettings) {
   const core::Config defaults = core::Config::defaults(train_schema(), {});
   EXPECT_DOUBLE_EQ(pair_config(defaults, "train").scene.look_jitter,
                    data::SceneSettings{}.look_jitter);
   EXPECT_EQ(net_config(defaults).colour_slope, 0.0);
   EXPECT_EQ(pair_config(defaults, "train").still_probability, 0.0);
+  EXPECT_TRUE(frame_settings(defaults).cube_turns_with_prior);
   const core::Config set = core::Config::defaults(
-      train_schema(),
-      {"data.look_jitter=0.2", "model.colour_slope=0.01", "data.still_probability=0.5"});
+      train_schema(), {"data.look_jitter=0.2", "model.colour_slope=0.01",
+                       "data.still_probability=0.5", "frame.cube_axes=camera"});
   EXPECT_DOUBLE_EQ(pair_config(set, "val").scene.look_jitter, 0.2);
   EXPECT_DOUBLE_EQ(net_config(set).colour_slope, 0.01);
   EXPECT_DOUBLE_EQ(pair_config(set, "train").still_probability, 0.5);
+  EXPECT_FALSE(frame_settings(set).cube_turns_with_prior);
+  EXPECT_FALSE(pair_config(set, "train").frame.cube_turns_with_prior);
   // Validation pairs keep moving, so runs with and without still pairs score on the same set.
   EXPECT_EQ(pair_config(set, "val").still_probability, 0.0);
 }
