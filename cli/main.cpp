@@ -161,36 +161,67 @@ int run_track(const std::string& weights, const std::string& sequence, int insta
   return 0;
 }
 
-// Every `every`-th frame of the model's category's instances in the scenes under `root`.
+// The instances of one category in the scenes under `root`, and their GT views.
+struct ProbeTracks {
+  std::vector<data::SequenceReader> readers;
+  std::vector<std::pair<size_t, size_t>> tracks;  // (reader, instance)
+  core::Intrinsics intrinsics;
+
+  ProbeTracks(const std::string& root, const data::Category& category) {
+    for (const std::string& dir : data::list_sequences(root)) {
+      data::SequenceReader reader(dir);
+      core::check(readers.empty() || reader.intrinsics() == intrinsics,
+                  "{}: its camera differs from the first scene's; probe one scene at a time", dir);
+      intrinsics = reader.intrinsics();
+      for (size_t i = 0; i < reader.instances().size(); ++i) {
+        if (reader.instances()[i].category_id == category.id)
+          tracks.emplace_back(readers.size(), i);
+      }
+      readers.push_back(std::move(reader));
+    }
+    core::check(!tracks.empty(), "{}: no instance of '{}' (the model's category)", root,
+                category.name);
+  }
+
+  std::optional<eval::GtView> view(int track, int frame) const {
+    const auto [r, i] = tracks[static_cast<size_t>(track)];
+    if (frame >= readers[r].size()) return std::nullopt;
+    data::SequenceFrame f = readers[r].frame(frame);
+    return eval::GtView{std::move(f.rgb),
+                        std::move(f.depth),
+                        f.instances[i].pose,
+                        f.instances[i].extents,
+                        track,
+                        frame};
+  }
+};
+
+// Every `every`-th frame of the model's category's instances in the scenes under `root`: the
+// cube probe on each, and the view-change probe from each.
 int run_sensitivity(const std::string& weights, const std::string& root, int every) {
   const eval::LoadedModel model = eval::load_model(weights);
   const data::Category& category = data::category_by_name(model.category);
+  const ProbeTracks probed(root, category);
   std::vector<eval::GtView> views;
-  std::optional<core::Intrinsics> intrinsics;
-  for (const std::string& dir : data::list_sequences(root)) {
-    const data::SequenceReader reader(dir);
-    const core::Intrinsics& k = reader.intrinsics();
-    core::check(!intrinsics || k == *intrinsics,
-                "{}: its camera differs from the first scene's; probe one scene at a time", dir);
-    intrinsics = k;
-    for (size_t i = 0; i < reader.instances().size(); ++i) {
-      if (reader.instances()[i].category_id != category.id) continue;
-      for (int f = 0; f < reader.size(); f += every) {
-        data::SequenceFrame frame = reader.frame(f);
-        views.push_back({std::move(frame.rgb), std::move(frame.depth), frame.instances[i].pose,
-                         frame.instances[i].extents});
-      }
-    }
+  for (size_t t = 0; t < probed.tracks.size(); ++t) {
+    const int track = static_cast<int>(t);
+    for (int f = 0; auto view = probed.view(track, f); f += every)
+      views.push_back(std::move(*view));
   }
-  core::check(!views.empty(), "{}: no instance of '{}' (the model's category)", root,
-              model.category);
   eval::CubeProbe probe;
   probe.symmetric = category.symmetric;
   const data::FrameSettings settings = eval::tracking_settings(model.settings, {});
-  const auto rows = eval::cube_sensitivity(
-      eval::network_detector(*model.net, settings, *intrinsics, probe.seed), views, probe);
-  fmt::print("{} model {}, {} views of {}:\n\n{}", model.category, model.source, views.size(), root,
-             eval::format_sensitivity(rows));
+  const auto detector = [&] {
+    return eval::network_detector(*model.net, settings, probed.intrinsics, probe.seed);
+  };
+  const auto rows = eval::cube_sensitivity(detector(), views, probe);
+  const auto later = [&](const eval::GtView& start, int apart) {
+    return probed.view(start.track, start.frame + apart);
+  };
+  const auto turns = eval::view_change(detector(), views, later, {.symmetric = category.symmetric});
+  fmt::print("{} model {}, {} views of {}:\n\n{}\nThe cube at GT in two views of a track:\n\n{}",
+             model.category, model.source, views.size(), root, eval::format_sensitivity(rows),
+             eval::format_view_change(turns));
   return 0;
 }
 
@@ -264,7 +295,9 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   std::string sequences_root;
   int every = 60;
   auto* sensitivity_cmd = app.add_subcommand(
-      "sensitivity", "how much a model's keypoints follow the search cube instead of the object");
+      "sensitivity",
+      "how much a model's keypoints follow the search cube instead of the object, and turn with "
+      "the object when the view changes");
   sensitivity_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
   sensitivity_cmd->add_option("--sequences", sequences_root, "folder of NOCS-layout scenes")
       ->required();

@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <random>
 
@@ -30,6 +32,9 @@ Eigen::Vector3d turn_vector(const Eigen::Matrix3d& from, const Eigen::Matrix3d& 
   return turn.axis() * turn.angle();
 }
 
+// A slope as the tables print it: tiny negative values would show as "-0.00".
+double printed_slope(double slope) { return std::abs(slope) < 0.005 ? 0.0 : slope; }
+
 Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> normal;
   Eigen::Vector3d v;
@@ -39,14 +44,37 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   return v.normalized();
 }
 
-// One row's measurements. Follow is the least-squares slope of the error on the perturbation
-// (sum e.p / sum p.p), so perturbations the error cannot show (a turn about a symmetry axis)
-// weigh nothing.
+// Least-squares slope of a response on a push (sum r.p / sum p.p), so pushes the response
+// cannot show (a turn about a symmetry axis) weigh nothing.
+struct Slope {
+  double along = 0, squared = 0;
+  void add(const Eigen::Vector3d& push, const Eigen::Vector3d& response) {
+    along += response.dot(push);
+    squared += push.squaredNorm();
+  }
+  double value() const { return squared > 0 ? along / squared : 0; }
+};
+
+// Mean errors of measured poses.
+struct Errors {
+  double rotation = 0, translation = 0;
+  int samples = 0;
+  void add(const core::Pose& measured, const core::Pose& gt, bool symmetric) {
+    rotation += rotation_error_deg(measured, gt, symmetric);
+    translation += (measured.t - gt.t).norm() * 100;
+    ++samples;
+  }
+  double mean_rotation() const { return rotation / std::max(1, samples); }
+  double mean_translation() const { return translation / std::max(1, samples); }
+};
+
+// One row of the cube probe. Follow is the slope of the measured pose's error on the cube's
+// perturbation.
 struct Row {
   bool shift = false;
   double size = 0;  // degrees or cm
-  double error_along = 0, perturbation_squared = 0, rotation = 0, translation = 0;
-  int samples = 0;
+  Slope follow{};
+  Errors errors{};
 
   // The GT pose's cube turned about `direction` by `size` degrees, or moved along it `size` cm.
   core::Pose cube(const core::Pose& gt, const Eigen::Vector3d& direction) const {
@@ -62,26 +90,45 @@ struct Row {
   void add(const core::Pose& gt, const core::Pose& cube, const core::Pose& measured,
            bool symmetric) {
     if (size > 0) {  // size 0 has nothing to follow: it measures the sampling noise
-      const Eigen::Vector3d pushed =
-          shift ? Eigen::Vector3d(cube.t - gt.t) : turn_vector(gt.R, cube.R, symmetric);
-      const Eigen::Vector3d error =
-          shift ? Eigen::Vector3d(measured.t - gt.t) : turn_vector(gt.R, measured.R, symmetric);
-      error_along += error.dot(pushed);
-      perturbation_squared += pushed.squaredNorm();
+      follow.add(
+          shift ? Eigen::Vector3d(cube.t - gt.t) : turn_vector(gt.R, cube.R, symmetric),
+          shift ? Eigen::Vector3d(measured.t - gt.t) : turn_vector(gt.R, measured.R, symmetric));
     }
-    rotation += rotation_error_deg(measured, gt, symmetric);
-    translation += (measured.t - gt.t).norm() * 100;
-    ++samples;
+    errors.add(measured, gt, symmetric);
   }
 
   SensitivityRow finish() const {
-    const double n = std::max(1, samples);
     return {.shift = shift,
             .size = size,
-            .follow = perturbation_squared > 0 ? error_along / perturbation_squared : 0,
-            .rotation_error_deg = rotation / n,
-            .translation_error_cm = translation / n,
-            .samples = samples};
+            .follow = follow.value(),
+            .rotation_error_deg = errors.mean_rotation(),
+            .translation_error_cm = errors.mean_translation(),
+            .samples = errors.samples};
+  }
+};
+
+// One row of the view-change probe.
+struct ViewRow {
+  int apart = 0;
+  Slope share{};
+  Errors errors{};
+  double turn = 0;  // sum of true turns, degrees
+
+  void add(const core::Pose& start, const core::Pose& gt, const core::Pose& measured,
+           bool symmetric) {
+    const Eigen::Vector3d truth = turn_vector(start.R, gt.R, symmetric);
+    share.add(truth, turn_vector(start.R, measured.R, symmetric));
+    turn += truth.norm() / kDegree;
+    errors.add(measured, gt, symmetric);
+  }
+
+  ViewChangeRow finish() const {
+    return {.frames_apart = apart,
+            .object_turn_deg = turn / std::max(1, errors.samples),
+            .measured_share = share.value(),
+            .rotation_error_deg = errors.mean_rotation(),
+            .translation_error_cm = errors.mean_translation(),
+            .samples = errors.samples};
   }
 };
 
@@ -119,8 +166,47 @@ std::string format_sensitivity(const std::vector<SensitivityRow>& rows) {
       "|---|---|---|---|---|\n";
   for (const SensitivityRow& r : rows) {
     out += fmt::format("| {} {:g} {} | {:.2f} | {:.2f} | {:.2f} | {} |\n",
-                       r.shift ? "shifted" : "turned", r.size, r.shift ? "cm" : "°", r.follow,
-                       r.rotation_error_deg, r.translation_error_cm, r.samples);
+                       r.shift ? "shifted" : "turned", r.size, r.shift ? "cm" : "°",
+                       printed_slope(r.follow), r.rotation_error_deg, r.translation_error_cm,
+                       r.samples);
+  }
+  return out;
+}
+
+std::vector<ViewChangeRow> view_change(const KeypointDetector& detector,
+                                       const std::vector<GtView>& starts, const LaterView& later,
+                                       const ViewChangeProbe& probe) {
+  std::vector<ViewRow> rows;
+  for (const int apart : probe.frames_apart) rows.push_back({.apart = apart});
+  for (const GtView& start : starts) {
+    const auto first = detector(start.rgb, start.depth, start.pose, start.extents, false);
+    if (!first) continue;
+    const Keypoints reference = object_keypoints(*first, start.pose);
+    for (ViewRow& row : rows) {
+      const std::optional<GtView> view = later(start, row.apart);
+      if (!view) continue;
+      const auto keypoints = detector(view->rgb, view->depth, view->pose, view->extents, false);
+      if (keypoints) {
+        row.add(start.pose, view->pose, core::kabsch(reference, *keypoints), probe.symmetric);
+      }
+    }
+  }
+  std::vector<ViewChangeRow> out;
+  out.reserve(rows.size());
+  for (const ViewRow& row : rows) out.push_back(row.finish());
+  return out;
+}
+
+std::string format_view_change(const std::vector<ViewChangeRow>& rows) {
+  std::string out =
+      "| views apart | object turned (°) | turn measured | rotation error (°) | translation error "
+      "(cm) | samples |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const ViewChangeRow& r : rows) {
+    out += fmt::format("| {} frame{} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {} |\n", r.frames_apart,
+                       r.frames_apart == 1 ? "" : "s", r.object_turn_deg,
+                       printed_slope(r.measured_share), r.rotation_error_deg,
+                       r.translation_error_cm, r.samples);
   }
   return out;
 }

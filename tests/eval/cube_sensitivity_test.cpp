@@ -1,9 +1,13 @@
 // cube_sensitivity against detectors whose answer is known: keypoints fixed on the object
 // (follow 0, no error), keypoints fixed in the search cube (follow 1, error = the perturbation).
+// view_change likewise: keypoints on the object measure the whole turn, keypoints that keep the
+// camera's axes measure none of it.
 #include "eval/cube_sensitivity.h"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <numbers>
 #include <string>
 
 namespace sixpack::eval {
@@ -95,6 +99,79 @@ TEST(CubeSensitivity, EmptyCubesAreSkippedAndTheTableNamesEveryRow) {
   const std::string table = format_sensitivity(cube_sensitivity(in_the_cube(), views(), {}));
   EXPECT_NE(table.find("| turned 18 ° | 1.00 | 18.00 | 0.00 | 8 |"), std::string::npos) << table;
   EXPECT_NE(table.find("| shifted 2 cm | 1.00 | 0.00 | 2.00 | 8 |"), std::string::npos) << table;
+}
+
+// The start's view with the object turned by `apart` degrees about a camera axis (x for even
+// tracks, y for odd ones) and moved 1 mm per frame; nothing past frame 100.
+std::optional<GtView> turned_later(const GtView& start, int apart) {
+  if (start.frame + apart > 100) return std::nullopt;
+  GtView later = start;
+  const Eigen::Vector3d axis =
+      start.track % 2 == 0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  later.pose.R = Eigen::AngleAxisd(apart * std::numbers::pi / 180, axis) * start.pose.R;
+  later.pose.t += Eigen::Vector3d(0.001 * apart, 0, 0);
+  later.frame += apart;
+  return later;
+}
+
+std::vector<GtView> tracked_views() {
+  std::vector<GtView> v = views();
+  v[1].track = 1;
+  v[1].frame = 80;  // 30 frames apart runs past the end of its track
+  return v;
+}
+
+// Keypoints at the cube's centre in the camera's axes: they keep to the view.
+KeypointDetector in_camera_axes() {
+  return [](const cv::Mat&, const cv::Mat&, const core::Pose& cube, const Eigen::Vector3d&,
+            bool) -> std::optional<Keypoints> {
+    return mapped(core::Pose{Eigen::Matrix3d::Identity(), cube.t});
+  };
+}
+
+TEST(ViewChange, KeypointsOnTheObjectMeasureTheWholeTurn) {
+  // With the cube at GT, keypoints fixed in the cube are fixed on the object.
+  const auto rows =
+      view_change(in_the_cube(), tracked_views(), turned_later, {.frames_apart = {5, 30}});
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].samples, 2);
+  EXPECT_EQ(rows[1].samples, 1);
+  EXPECT_NEAR(rows[0].object_turn_deg, 5, 1e-9);
+  EXPECT_NEAR(rows[1].object_turn_deg, 30, 1e-9);
+  for (const ViewChangeRow& r : rows) {
+    EXPECT_NEAR(r.measured_share, 1, 1e-9);
+    EXPECT_NEAR(r.rotation_error_deg, 0, 1e-5);
+    EXPECT_NEAR(r.translation_error_cm, 0, 1e-9);
+  }
+}
+
+TEST(ViewChange, KeypointsThatKeepToTheViewMeasureNoTurn) {
+  const auto rows =
+      view_change(in_camera_axes(), tracked_views(), turned_later, {.frames_apart = {5, 30}});
+  for (const ViewChangeRow& r : rows) {
+    EXPECT_NEAR(r.measured_share, 0, 1e-9);
+    EXPECT_NEAR(r.rotation_error_deg, r.object_turn_deg, 1e-6);
+    EXPECT_NEAR(r.translation_error_cm, 0, 1e-9);  // the centre is still found
+  }
+  const std::string table = format_view_change(rows);
+  EXPECT_NE(table.find("| 30 frames | 30.00 | 0.00 | 30.00 | 0.00 | 1 |"), std::string::npos)
+      << table;
+}
+
+TEST(ViewChange, SymmetricObjectsCountOnlyTheSwingOfTheirAxis) {
+  // A turn about the object's own y axis shows nothing on a symmetric body, whatever is measured.
+  const auto about_own_axis = [](const GtView& start, int apart) -> std::optional<GtView> {
+    GtView later = start;
+    later.pose.R =
+        start.pose.R * Eigen::AngleAxisd(apart * std::numbers::pi / 180, Eigen::Vector3d::UnitY());
+    return later;
+  };
+  const auto rows = view_change(in_camera_axes(), views(), about_own_axis,
+                                {.frames_apart = {30}, .symmetric = true});
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].samples, 2);
+  EXPECT_NEAR(rows[0].object_turn_deg, 0, 1e-6);
+  EXPECT_NEAR(rows[0].rotation_error_deg, 0, 1e-5);
 }
 
 }  // namespace
