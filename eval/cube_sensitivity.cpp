@@ -132,6 +132,22 @@ struct ViewRow {
   }
 };
 
+// Reference keypoints (object frame) of a view, seen with the cube at its GT pose.
+std::optional<Keypoints> reference_at_gt(const KeypointDetector& detector, const GtView& view) {
+  const auto keypoints = detector(view.rgb, view.depth, view.pose, view.extents, false);
+  if (!keypoints) return std::nullopt;
+  return object_keypoints(*keypoints, view.pose);
+}
+
+// Each accumulator's finished row.
+template <typename Accumulator>
+auto finished(const std::vector<Accumulator>& rows) {
+  std::vector<decltype(rows.front().finish())> out;
+  out.reserve(rows.size());
+  for (const Accumulator& row : rows) out.push_back(row.finish());
+  return out;
+}
+
 }  // namespace
 
 std::vector<SensitivityRow> cube_sensitivity(const KeypointDetector& detector,
@@ -142,22 +158,18 @@ std::vector<SensitivityRow> cube_sensitivity(const KeypointDetector& detector,
   for (const double cm : probe.shifts_cm) rows.push_back({.shift = true, .size = cm});
   std::mt19937_64 rng(probe.seed);
   for (const GtView& view : views) {
-    const auto first = detector(view.rgb, view.depth, view.pose, view.extents, false);
-    if (!first) continue;
-    const Keypoints reference = object_keypoints(*first, view.pose);
+    const std::optional<Keypoints> reference = reference_at_gt(detector, view);
+    if (!reference) continue;
     for (Row& row : rows) {
       for (int d = 0; d < probe.directions; ++d) {
         const core::Pose cube = row.cube(view.pose, random_unit(rng));
         const auto keypoints = detector(view.rgb, view.depth, cube, view.extents, false);
         if (keypoints)
-          row.add(view.pose, cube, core::kabsch(reference, *keypoints), probe.symmetric);
+          row.add(view.pose, cube, core::kabsch(*reference, *keypoints), probe.symmetric);
       }
     }
   }
-  std::vector<SensitivityRow> out;
-  out.reserve(rows.size());
-  for (const Row& row : rows) out.push_back(row.finish());
-  return out;
+  return finished(rows);
 }
 
 std::string format_sensitivity(const std::vector<SensitivityRow>& rows) {
@@ -179,22 +191,18 @@ std::vector<ViewChangeRow> view_change(const KeypointDetector& detector,
   std::vector<ViewRow> rows;
   for (const int apart : probe.frames_apart) rows.push_back({.apart = apart});
   for (const GtView& start : starts) {
-    const auto first = detector(start.rgb, start.depth, start.pose, start.extents, false);
-    if (!first) continue;
-    const Keypoints reference = object_keypoints(*first, start.pose);
+    const std::optional<Keypoints> reference = reference_at_gt(detector, start);
+    if (!reference) continue;
     for (ViewRow& row : rows) {
       const std::optional<GtView> view = later(start, row.apart);
       if (!view) continue;
       const auto keypoints = detector(view->rgb, view->depth, view->pose, view->extents, false);
       if (keypoints) {
-        row.add(start.pose, view->pose, core::kabsch(reference, *keypoints), probe.symmetric);
+        row.add(start.pose, view->pose, core::kabsch(*reference, *keypoints), probe.symmetric);
       }
     }
   }
-  std::vector<ViewChangeRow> out;
-  out.reserve(rows.size());
-  for (const ViewRow& row : rows) out.push_back(row.finish());
-  return out;
+  return finished(rows);
 }
 
 std::string format_view_change(const std::vector<ViewChangeRow>& rows) {
