@@ -2,10 +2,36 @@
 // Internal helpers shared by the ops_*.cpp files; not part of the public API.
 #include <Eigen/Core>
 
+#include "autograd/product_threads.h"
 #include "autograd/variable.h"
 #include "core/errors.h"
 
 namespace sixpack::autograd::detail {
+
+// Products below this many multiply-adds stay on one thread: handing half to the other costs
+// about as much.
+inline constexpr double kSplitMultiplyAdds = 1 << 17;
+
+// dst = a * b (dst row-major, aliasing neither), its rows split over product_threads() threads.
+// Eigen computes a row-major product as its column-major transpose, whose micro-kernel takes 4
+// columns (8 with AVX-512) at a time and sums each over the same depth blocks whatever the
+// column count; a split at a multiple of 8 rows therefore sums every element in the same order
+// as one thread does, and the bits are the same.
+template <typename Dst, typename A, typename B>
+void assign_product(Dst dst, const A& a, const B& b) {
+  const Eigen::Index rows = dst.rows(), half = rows / 16 * 8;
+  const double work =
+      static_cast<double>(rows) * static_cast<double>(dst.cols()) * static_cast<double>(a.cols());
+  if (product_threads() < 2 || half == 0 || work < kSplitMultiplyAdds) {
+    dst.noalias() = a * b;
+    return;
+  }
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+  for (int part = 0; part < 2; ++part) {
+    const Eigen::Index begin = part == 0 ? 0 : half, count = part == 0 ? half : rows - half;
+    dst.middleRows(begin, count).noalias() = a.middleRows(begin, count) * b;
+  }
+}
 
 // `axis` (negative counts from the end) as an index into `shape`; throws naming the op.
 inline int normalize_axis(const char* op, int axis, const Shape& shape) {

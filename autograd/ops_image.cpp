@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "autograd/op_helpers.h"
 #include "autograd/ops.h"
 #include "core/errors.h"
 
@@ -110,7 +111,7 @@ Var<T> conv2d(const Var<T>& x, const Var<T>& w, const Var<T>& b, int stride, int
       im2col<false, T>(g, x.value().data() + i * g.image(), cols->data() + i * g.rows() * g.cols());
     }
     MatrixMap<T> y(out.data() + i * g.c_out * g.cols(), g.c_out, g.cols());
-    y.noalias() = wm * col_matrix(x.value(), i);
+    detail::assign_product(y, wm, col_matrix(x.value(), i));
     if (has_bias) y.colwise() += b.value().array().matrix();
   }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "autograd/op_helpers.h"
 #include "autograd/ops.h"
 #include "core/errors.h"
 
@@ -81,8 +82,8 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
   const int64_t batch = d == 3 ? a.size(0) : 1, m = a.size(-2), k = a.size(-1), n = b.size(-1);
   auto out = Tensor<T>::uninitialized(d == 3 ? Shape{batch, m, n} : Shape{m, n});
   for (int64_t i = 0; i < batch; ++i) {
-    block(out, i * m * n, m, n).noalias() =
-        block(a.value(), i * m * k, m, k) * block(b.value(), i * k * n, k, n);
+    detail::assign_product(block(out, i * m * n, m, n), block(a.value(), i * m * k, m, k),
+                           block(b.value(), i * k * n, k, n));
   }
   return make_result<T>("matmul", std::move(out), {a, b}, [batch, m, k, n](Node<T>& node) {
     Node<T>& na = *node.inputs[0];
@@ -113,7 +114,7 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
               has_bias ? shape_string(b.shape()) : "", shape_string(w.shape()));
   auto out = Tensor<T>::uninitialized({x.size(0), w.size(0)});
   auto y = out.matrix();
-  y.noalias() = x.value().matrix() * w.value().matrix().transpose();
+  detail::assign_product(y, x.value().matrix(), w.value().matrix().transpose());
   if (has_bias) y.rowwise() += b.value().array().matrix().transpose();
   std::vector<Var<T>> inputs{x, w};
   if (has_bias) inputs.push_back(b);

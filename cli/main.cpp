@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "autograd/product_threads.h"
 #include "core/allocator.h"
 #include "core/camera.h"
 #include "core/errors.h"
@@ -291,6 +292,13 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->capture_default_str();
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
+  int product_threads = 2;
+  track_cmd
+      ->add_option("--threads", product_threads,
+                   "threads the network's matrix products are split over (the poses are the "
+                   "same to the last bit either way)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
 
   std::string sequences_root;
   int every = 60;
@@ -337,6 +345,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
     }
     if (*track_cmd) {
       track_options.temporal = !no_temporal;
+      autograd::set_product_threads(product_threads);
       return run_track(weights, sequence, instance, init_pose, out, track_options);
     }
     if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);

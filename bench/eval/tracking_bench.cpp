@@ -3,6 +3,7 @@
 // the cost does not depend on them. The target is >= 100 frames/s per object on 2 cores.
 #include <benchmark/benchmark.h>
 
+#include "autograd/product_threads.h"
 #include "core/allocator.h"
 #include "data/categories.h"
 #include "data/frame_preparation.h"
@@ -34,8 +35,10 @@ const Scene& scene() {
   return kScene;
 }
 
+// Arg: the threads the network's products are split over (autograd::set_product_threads).
 void BM_SixPackTrack(benchmark::State& state) {
   core::tune_allocator();
+  autograd::set_product_threads(static_cast<int>(state.range(0)));
   const Scene& s = scene();
   const models::SixPackNet<float> net(models::NetConfig{}, 1);
   // Random keypoints would walk the cube off the object and later frames would skip the network
@@ -56,7 +59,7 @@ void BM_SixPackTrack(benchmark::State& state) {
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SixPackTrack)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SixPackTrack)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrepareFrame(benchmark::State& state) {
   const Scene& s = scene();

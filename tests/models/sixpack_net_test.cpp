@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "autograd/gradcheck.h"
 #include "autograd/ops.h"
+#include "autograd/product_threads.h"
 #include "core/errors.h"
 #include "tests/losses/pair_testing.h"
 
@@ -168,6 +170,30 @@ TEST(SixPackNet, FloatAgreesWithDouble) {
   const auto od = d.forward(frame);
   EXPECT_LT(max_difference(of.keypoints.value().cast<double>(), od.keypoints.value()), 1e-5);
   EXPECT_LT(max_difference(of.confidence.value().cast<double>(), od.confidence.value()), 1e-5);
+}
+
+TEST(SixPackNet, TwoProductThreadsGiveTheSameBits) {
+  // The default sizes (64 x 64 crop, 500 points, 125 anchors), whose products are split.
+  const SixPackNet<float> net(NetConfig{}, 3);
+  core::PreparedFrame frame;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> unit(-1, 1);
+  const auto random = [&](core::Shape shape) {
+    core::Tensor<float> t(std::move(shape));
+    for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = unit(rng);
+    return t;
+  };
+  frame.points = random({500, 3});
+  frame.rgb = random({3, 64, 64});
+  frame.anchors = random({125, 3});
+  for (int i = 0; i < 500; ++i) frame.pixel_index.push_back(static_cast<int64_t>(rng() % 4096));
+  autograd::NoGradGuard guard;
+  const auto one = net.forward(frame);
+  autograd::set_product_threads(2);
+  const auto two = net.forward(frame);
+  autograd::set_product_threads(1);
+  EXPECT_EQ(one.keypoints.value().values(), two.keypoints.value().values());
+  EXPECT_EQ(one.confidence.value().values(), two.confidence.value().values());
 }
 
 TEST(SixPackNet, TrackingForwardRecordsNothing) {
