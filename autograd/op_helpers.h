@@ -12,25 +12,39 @@ namespace sixpack::autograd::detail {
 // about as much.
 inline constexpr double kSplitMultiplyAdds = 1 << 17;
 
-// dst = a * b (dst row-major, aliasing neither), its rows split over product_threads() threads.
+// Runs part(begin, count) over the rows of a [rows, cols] product of depth `depth`: once over all
+// rows, or, when product_threads() is 2 and the product is large, over two halves on two threads.
 // Eigen computes a row-major product as its column-major transpose, whose micro-kernel takes 4
-// columns (8 with AVX-512) at a time and sums each over the same depth blocks whatever the
-// column count; a split at a multiple of 8 rows therefore sums every element in the same order
-// as one thread does, and the bits are the same.
-template <typename Dst, typename A, typename B>
-void assign_product(Dst dst, const A& a, const B& b) {
-  const Eigen::Index rows = dst.rows(), half = rows / 16 * 8;
+// columns (8 with AVX-512) at a time and sums each over depth blocks that depend on the depth
+// only; a split at a multiple of 8 rows therefore sums every element in the same order as one
+// thread does, and the bits are the same.
+template <typename Part>
+void split_rows(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const Part& part) {
+  const Eigen::Index half = rows / 16 * 8;
   const double work =
-      static_cast<double>(rows) * static_cast<double>(dst.cols()) * static_cast<double>(a.cols());
+      static_cast<double>(rows) * static_cast<double>(cols) * static_cast<double>(depth);
   if (product_threads() < 2 || half == 0 || work < kSplitMultiplyAdds) {
-    dst.noalias() = a * b;
+    part(Eigen::Index{0}, rows);
     return;
   }
 #pragma omp parallel for num_threads(2) schedule(static, 1)
-  for (int part = 0; part < 2; ++part) {
-    const Eigen::Index begin = part == 0 ? 0 : half, count = part == 0 ? half : rows - half;
+  for (int p = 0; p < 2; ++p) part(p == 0 ? 0 : half, p == 0 ? half : rows - half);
+}
+
+// dst = a * b, dst row-major and sized, aliasing neither.
+template <typename Dst, typename A, typename B>
+void assign_product(Dst&& dst, const A& a, const B& b) {
+  split_rows(dst.rows(), dst.cols(), a.cols(), [&](Eigen::Index begin, Eigen::Index count) {
     dst.middleRows(begin, count).noalias() = a.middleRows(begin, count) * b;
-  }
+  });
+}
+
+// dst += a * b, the same way.
+template <typename Dst, typename A, typename B>
+void add_product(Dst&& dst, const A& a, const B& b) {
+  split_rows(dst.rows(), dst.cols(), a.cols(), [&](Eigen::Index begin, Eigen::Index count) {
+    dst.middleRows(begin, count).noalias() += a.middleRows(begin, count) * b;
+  });
 }
 
 // `axis` (negative counts from the end) as an index into `shape`; throws naming the op.

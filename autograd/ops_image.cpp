@@ -126,8 +126,8 @@ Var<T> conv2d(const Var<T>& x, const Var<T>& w, const Var<T>& b, int stride, int
         for (int64_t i = 0; i < g.batch; ++i) {
           const ConstMatrixMap<T> gy(node.grad.data() + i * g.c_out * g.cols(), g.c_out, g.cols());
           if (nw.requires_grad) {
-            nw.grad_buffer().matrix(g.c_out, g.rows()).noalias() +=
-                gy * col_matrix(nx.value, i).transpose();
+            detail::add_product(nw.grad_buffer().matrix(g.c_out, g.rows()), gy,
+                                col_matrix(nx.value, i).transpose());
           }
           if (has_bias && node.inputs[2]->requires_grad) {
             node.inputs[2]->grad_buffer().matrix().transpose() += gy.rowwise().sum();
@@ -135,9 +135,10 @@ Var<T> conv2d(const Var<T>& x, const Var<T>& w, const Var<T>& b, int stride, int
           if (!nx.requires_grad) continue;
           T* dx = nx.grad_buffer().data() + i * g.image();
           if (g.identity()) {
-            MatrixMap<T>(dx, g.rows(), g.cols()).noalias() += wm.transpose() * gy;
+            detail::add_product(MatrixMap<T>(dx, g.rows(), g.cols()), wm.transpose(), gy);
           } else {
-            dcols.noalias() = wm.transpose() * gy;
+            dcols.resize(g.rows(), g.cols());
+            detail::assign_product(dcols, wm.transpose(), gy);
             im2col<true, T>(g, dx, dcols.data());
           }
         }

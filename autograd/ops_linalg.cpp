@@ -91,12 +91,12 @@ Var<T> matmul(const Var<T>& a, const Var<T>& b) {
     for (int64_t i = 0; i < batch; ++i) {
       const auto g = block(std::as_const(node.grad), i * m * n, m, n);
       if (na.requires_grad) {
-        block(na.grad_buffer(), i * m * k, m, k).noalias() +=
-            g * block(std::as_const(nb.value), i * k * n, k, n).transpose();
+        detail::add_product(block(na.grad_buffer(), i * m * k, m, k), g,
+                            block(std::as_const(nb.value), i * k * n, k, n).transpose());
       }
       if (nb.requires_grad) {
-        block(nb.grad_buffer(), i * k * n, k, n).noalias() +=
-            block(std::as_const(na.value), i * m * k, m, k).transpose() * g;
+        detail::add_product(block(nb.grad_buffer(), i * k * n, k, n),
+                            block(std::as_const(na.value), i * m * k, m, k).transpose(), g);
       }
     }
   });
@@ -122,10 +122,12 @@ Var<T> linear(const Var<T>& x, const Var<T>& w, const Var<T>& b) {
     Node<T>& nx = *node.inputs[0];
     Node<T>& nw = *node.inputs[1];
     const auto g = std::as_const(node.grad).matrix();
-    if (nx.requires_grad)
-      nx.grad_buffer().matrix().noalias() += g * std::as_const(nw.value).matrix();
+    if (nx.requires_grad) {
+      detail::add_product(nx.grad_buffer().matrix(), g, std::as_const(nw.value).matrix());
+    }
     if (nw.requires_grad) {
-      nw.grad_buffer().matrix().noalias() += g.transpose() * std::as_const(nx.value).matrix();
+      detail::add_product(nw.grad_buffer().matrix(), g.transpose(),
+                          std::as_const(nx.value).matrix());
     }
     if (has_bias && node.inputs[2]->requires_grad) {
       node.inputs[2]->grad_buffer().matrix() += g.colwise().sum();

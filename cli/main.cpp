@@ -246,6 +246,18 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   train_cmd->add_option("--resume", resume, "continue the run in this directory");
   train_cmd->add_flag("--print-config", print_config, "print the resolved config and exit");
   train_cmd->add_flag("--quiet", quiet, "no progress output");
+  // The network's matrix products split over this many threads (autograd::set_product_threads):
+  // the numbers are the same to the last bit either way.
+  int product_threads = 2;
+  const auto add_threads = [&product_threads](CLI::App* cmd, const std::string& when_one) {
+    cmd->add_option("--threads", product_threads,
+                    "threads the network's matrix products are split over, 1 or 2 (the results "
+                    "are the same to the last bit; 1: " +
+                        when_one + ")")
+        ->check(CLI::Range(1, 2))
+        ->capture_default_str();
+  };
+  add_threads(train_cmd, "for two trainings at a time on two cores");
 
   auto* eval_cmd = app.add_subcommand("eval", "track held-out sequences and write a report");
   eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
@@ -292,13 +304,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->capture_default_str();
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
-  int product_threads = 2;
-  track_cmd
-      ->add_option("--threads", product_threads,
-                   "threads the network's matrix products are split over (the poses are the "
-                   "same to the last bit either way)")
-      ->check(CLI::Range(1, 2))
-      ->capture_default_str();
+  add_threads(track_cmd, "for one core per tracked object");
 
   std::string sequences_root;
   int every = 60;
@@ -334,6 +340,8 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
 
   CLI11_PARSE(app, argc, argv);
   try {
+    // Only train and track: evaluation runs one track per core, each on one thread.
+    if (*train_cmd || *track_cmd) autograd::set_product_threads(product_threads);
     if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
     if (*eval_cmd) return run_eval(config_path, overrides);
     if (*compare_cmd) {
@@ -345,7 +353,6 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
     }
     if (*track_cmd) {
       track_options.temporal = !no_temporal;
-      autograd::set_product_threads(product_threads);
       return run_track(weights, sequence, instance, init_pose, out, track_options);
     }
     if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);

@@ -1,5 +1,6 @@
-// Products split over two threads give the same bits as on one (autograd/product_threads.h), for
-// shapes whose rows are not a multiple of the split and for each op that splits.
+// Products split over two threads give the same bits as on one (autograd/product_threads.h),
+// forward and backward, for shapes whose rows are not a multiple of the split and for each op
+// that splits.
 #include "autograd/product_threads.h"
 
 #include <gtest/gtest.h>
@@ -16,51 +17,65 @@ namespace {
 
 using F = Var<float>;
 
-F random_input(Shape shape, uint64_t seed) {
+Tensor<float> random_tensor(Shape shape, uint64_t seed) {
   Tensor<float> t(std::move(shape));
   std::mt19937_64 rng(seed);
   std::normal_distribution<float> normal;
   for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = normal(rng);
-  return constant(std::move(t));
+  return t;
 }
 
-// The op's output on one thread and on two.
-std::pair<Tensor<float>, Tensor<float>> on_one_and_two(const std::function<F()>& op) {
-  NoGradGuard guard;
+// The op's output, and the gradients of sum(output * r) for a fixed random r, of `inputs`.
+struct Run {
+  std::vector<float> output;
+  std::vector<std::vector<float>> grads;
+};
+
+Run run(const std::function<F(const std::vector<F>&)>& op, const std::vector<Shape>& shapes,
+        int threads) {
+  set_product_threads(threads);
+  std::vector<F> inputs;
+  for (size_t i = 0; i < shapes.size(); ++i)
+    inputs.push_back(parameter(random_tensor(shapes[i], i)));
+  const F y = op(inputs);
+  backward(sum(mul(y, constant(random_tensor(y.shape(), 99)))));
   set_product_threads(1);
-  Tensor<float> one = op().value();
-  set_product_threads(2);
-  Tensor<float> two = op().value();
-  set_product_threads(1);
-  return {std::move(one), std::move(two)};
+  Run r{y.value().values(), {}};
+  for (const F& x : inputs) r.grads.push_back(x.grad().values());
+  return r;
 }
 
-void expect_same_bits(const std::function<F()>& op) {
-  const auto [one, two] = on_one_and_two(op);
-  ASSERT_EQ(one.shape(), two.shape());
-  EXPECT_EQ(one.values(), two.values());  // float ==: every bit (no NaN here)
+// One thread and two give the same bits (float ==: every bit, no NaN here), forward and backward.
+void expect_same_bits(const std::function<F(const std::vector<F>&)>& op,
+                      const std::vector<Shape>& shapes) {
+  const Run one = run(op, shapes, 1), two = run(op, shapes, 2);
+  EXPECT_EQ(one.output, two.output);
+  ASSERT_EQ(one.grads.size(), two.grads.size());
+  for (size_t i = 0; i < one.grads.size(); ++i) EXPECT_EQ(one.grads[i], two.grads[i]) << i;
 }
 
 TEST(ProductThreads, LinearGivesTheSameBits) {
   for (const int64_t points : {500, 509, 1000}) {
-    const F x = random_input({points, 64}, 1), w = random_input({130, 64}, 2),
-            b = random_input({130}, 3);
-    expect_same_bits([&] { return linear(x, w, b); });
+    expect_same_bits([](const std::vector<F>& in) { return linear(in[0], in[1], in[2]); },
+                     {{points, 64}, {130, 64}, {130}});
   }
 }
 
 TEST(ProductThreads, MatmulGivesTheSameBits) {
-  const F a = random_input({125, 500}, 4), b = random_input({500, 160}, 5);
-  expect_same_bits([&] { return matmul(a, b); });
-  const F batched_a = random_input({2, 77, 300}, 6), batched_b = random_input({2, 300, 90}, 7);
-  expect_same_bits([&] { return matmul(batched_a, batched_b); });
+  const auto product = [](const std::vector<F>& in) { return matmul(in[0], in[1]); };
+  expect_same_bits(product, {{125, 500}, {500, 160}});
+  expect_same_bits(product, {{2, 77, 300}, {2, 300, 90}});
 }
 
 TEST(ProductThreads, Conv2dGivesTheSameBits) {
-  const F x = random_input({1, 32, 33, 31}, 8), w = random_input({45, 32, 3, 3}, 9),
-          b = random_input({45}, 10);
-  expect_same_bits([&] { return conv2d(x, w, b, 1, 1); });
-  expect_same_bits([&] { return conv2d(x, w, b, 2, 1); });
+  for (const int stride : {1, 2}) {
+    expect_same_bits(
+        [stride](const std::vector<F>& in) { return conv2d(in[0], in[1], in[2], stride, 1); },
+        {{1, 32, 33, 31}, {45, 32, 3, 3}, {45}});
+  }
+  // A 1x1 kernel: the image is its own column matrix.
+  expect_same_bits([](const std::vector<F>& in) { return conv2d(in[0], in[1], in[2], 1, 0); },
+                   {{2, 72, 20, 20}, {40, 72, 1, 1}, {40}});
 }
 
 TEST(ProductThreads, SettingIsPerThreadAndChecked) {
