@@ -56,14 +56,18 @@ struct ProgressBar {
   void operator()(int64_t done, int64_t total) { progress.update(done, total); }
 };
 
+// threads: product threads, 0 = 2 for pairs from a folder, 1 for live pairs (whose render worker
+// needs the other core).
 int run_train(const std::string& path, const std::vector<std::string>& overrides,
-              const std::string& resume, bool print_config, bool quiet) {
+              const std::string& resume, bool print_config, bool quiet, int threads) {
   const std::string config_path = resume.empty() || !path.empty() ? path : resume + "/config.yaml";
   const core::Config config = load_config(train::train_schema(), config_path, overrides);
   if (print_config) {
     fmt::print("{}", config.to_yaml(core::Config::Comments::kDocs));
     return 0;
   }
+  const bool live_pairs = config.get_string("data.dataset").empty();
+  autograd::set_product_threads(threads > 0 ? threads : (live_pairs ? 1 : 2));
   train::TrainOptions options;
   options.resume_dir = resume;
   options.quiet = quiet;
@@ -248,16 +252,18 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   train_cmd->add_flag("--quiet", quiet, "no progress output");
   // The network's matrix products split over this many threads (autograd::set_product_threads):
   // the numbers are the same to the last bit either way.
-  int product_threads = 2;
-  const auto add_threads = [&product_threads](CLI::App* cmd, const std::string& when_one) {
-    cmd->add_option("--threads", product_threads,
-                    "threads the network's matrix products are split over, 1 or 2 (the results "
-                    "are the same to the last bit; 1: " +
-                        when_one + ")")
-        ->check(CLI::Range(1, 2))
+  const auto add_threads = [](CLI::App* cmd, int& threads, int lowest, const std::string& more) {
+    cmd->add_option("--threads", threads,
+                    "threads the network's matrix products are split over (the results are the "
+                    "same to the last bit); " +
+                        more)
+        ->check(CLI::Range(lowest, 2))
         ->capture_default_str();
   };
-  add_threads(train_cmd, "for two trainings at a time on two cores");
+  int train_threads = 0;
+  add_threads(train_cmd, train_threads, 0,
+              "0: 2 when the pairs come from a folder (data.dataset), 1 when they are rendered "
+              "live and the render worker needs the other core; 1 for two trainings at a time");
 
   auto* eval_cmd = app.add_subcommand("eval", "track held-out sequences and write a report");
   eval_cmd->add_option("config", config_path, "YAML config (configs/eval*.yaml)");
@@ -304,7 +310,8 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->capture_default_str();
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
-  add_threads(track_cmd, "for one core per tracked object");
+  int track_threads = 2;
+  add_threads(track_cmd, track_threads, 1, "1: one core per tracked object");
 
   std::string sequences_root;
   int every = 60;
@@ -341,8 +348,9 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   CLI11_PARSE(app, argc, argv);
   try {
     // Only train and track: evaluation runs one track per core, each on one thread.
-    if (*train_cmd || *track_cmd) autograd::set_product_threads(product_threads);
-    if (*train_cmd) return run_train(config_path, overrides, resume, print_config, quiet);
+    if (*train_cmd) {
+      return run_train(config_path, overrides, resume, print_config, quiet, train_threads);
+    }
     if (*eval_cmd) return run_eval(config_path, overrides);
     if (*compare_cmd) {
       const auto comparison =
@@ -353,6 +361,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
     }
     if (*track_cmd) {
       track_options.temporal = !no_temporal;
+      autograd::set_product_threads(track_threads);
       return run_track(weights, sequence, instance, init_pose, out, track_options);
     }
     if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);
