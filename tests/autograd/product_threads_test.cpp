@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <functional>
-#include <random>
 #include <thread>
 
+#include "autograd/gradcheck.h"
 #include "autograd/ops.h"
 #include "core/errors.h"
 
@@ -16,14 +16,6 @@ namespace sixpack::autograd {
 namespace {
 
 using F = Var<float>;
-
-Tensor<float> random_tensor(Shape shape, uint64_t seed) {
-  Tensor<float> t(std::move(shape));
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<float> normal;
-  for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = normal(rng);
-  return t;
-}
 
 // The op's output, and the gradients of sum(output * r) for a fixed random r, of `inputs`.
 struct Run {
@@ -36,9 +28,9 @@ Run run(const std::function<F(const std::vector<F>&)>& op, const std::vector<Sha
   set_product_threads(threads);
   std::vector<F> inputs;
   for (size_t i = 0; i < shapes.size(); ++i)
-    inputs.push_back(parameter(random_tensor(shapes[i], i)));
+    inputs.push_back(parameter(random_tensor(shapes[i], i).cast<float>()));
   const F y = op(inputs);
-  backward(sum(mul(y, constant(random_tensor(y.shape(), 99)))));
+  backward(sum(mul(y, constant(random_tensor(y.shape(), 99).cast<float>()))));
   set_product_threads(1);
   Run r{y.value().values(), {}};
   for (const F& x : inputs) r.grads.push_back(x.grad().values());

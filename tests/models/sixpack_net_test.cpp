@@ -176,16 +176,10 @@ TEST(SixPackNet, TwoProductThreadsGiveTheSameBits) {
   // The default sizes (64 x 64 crop, 500 points, 125 anchors), whose products are split.
   const SixPackNet<float> net(NetConfig{}, 3);
   core::PreparedFrame frame;
+  frame.points = autograd::random_tensor({500, 3}, 11).cast<float>();
+  frame.rgb = autograd::random_tensor({3, 64, 64}, 12).cast<float>();
+  frame.anchors = autograd::random_tensor({125, 3}, 13).cast<float>();
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<float> unit(-1, 1);
-  const auto random = [&](core::Shape shape) {
-    core::Tensor<float> t(std::move(shape));
-    for (int64_t i = 0; i < t.numel(); ++i) t.data()[i] = unit(rng);
-    return t;
-  };
-  frame.points = random({500, 3});
-  frame.rgb = random({3, 64, 64});
-  frame.anchors = random({125, 3});
   for (int i = 0; i < 500; ++i) frame.pixel_index.push_back(static_cast<int64_t>(rng() % 4096));
   autograd::NoGradGuard guard;
   const auto one = net.forward(frame);
