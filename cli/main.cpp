@@ -251,7 +251,8 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   train_cmd->add_flag("--print-config", print_config, "print the resolved config and exit");
   train_cmd->add_flag("--quiet", quiet, "no progress output");
   // The network's matrix products split over this many threads (autograd::set_product_threads):
-  // the numbers are the same to the last bit either way.
+  // the numbers are the same to the last bit either way. Only train and track take it:
+  // evaluation runs one track per core, each on one thread.
   const auto add_threads = [](CLI::App* cmd, int& threads, int lowest, const std::string& more) {
     cmd->add_option("--threads", threads,
                     "threads the network's matrix products are split over (the results are the "
@@ -347,7 +348,6 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
 
   CLI11_PARSE(app, argc, argv);
   try {
-    // Only train and track: evaluation runs one track per core, each on one thread.
     if (*train_cmd) {
       return run_train(config_path, overrides, resume, print_config, quiet, train_threads);
     }
