@@ -119,6 +119,7 @@ struct Track {
   MetricAccumulator metrics;
   double seconds = 0;
   int64_t frames = 0;
+  int64_t start_pixels = 0;
 };
 
 uint64_t mix(uint64_t a, uint64_t b) {
@@ -356,6 +357,7 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
                                                    mix(t.spec->noise_seed, s * 1000 + t.instance)),
                                         gt.extents);
         t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+        if (!t.started) t.start_pixels = cv::countNonZero(frame.mask == gt.instance_id);
         ++t.frames;
         t.started = true;
       });
@@ -384,7 +386,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
       MethodResult& m = methods[t.run];
       m.by_category[t.category].merge(t.metrics);
       m.tracks.push_back({static_cast<int>(s) + 1, reader.instances()[t.instance].instance_id,
-                          t.category, t.metrics.summary()});
+                          t.category, t.metrics.summary(),
+                          t.metrics.sequences().empty() ? 0 : held_frames(t.metrics.sequences()[0]),
+                          t.start_pixels});
       m.seconds += t.seconds;
       m.frames += t.frames;
     }

@@ -1,6 +1,7 @@
 #pragma once
 // `sixpack eval`: tracks every instance of the held-out sequences with each method from the same
 // noisy initial poses and scores them (the structure of the paper's Table I and Fig. 5).
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <string>
@@ -19,6 +20,8 @@ struct TrackSummary {
   int instance_id = 0;
   std::string category;
   Summary summary;
+  int64_t held = 0;          // held_frames of the track
+  int64_t start_pixels = 0;  // the object's mask pixels in the track's first frame
 };
 
 struct MethodResult {

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -90,6 +91,12 @@ FrameMetrics evaluate_frame(const FrameResult& frame) {
           .rotation_deg = rotation_error_deg(p, frame.gt, frame.symmetric),
           .translation_cm = translation_error_cm(p, frame.gt),
           .iou = box_iou(p, frame.gt, frame.extents, frame.symmetric)};
+}
+
+int64_t held_frames(const std::vector<FrameMetrics>& track) {
+  const auto last =
+      std::find_if(track.rbegin(), track.rend(), [](const FrameMetrics& f) { return f.iou25(); });
+  return std::distance(last, track.rend());
 }
 
 void MetricAccumulator::add(const FrameMetrics& metrics) {

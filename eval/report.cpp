@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
@@ -208,9 +209,54 @@ nlohmann::json method_json(const MethodResult& m) {
     track["scene"] = t.scene;
     track["instance_id"] = t.instance_id;
     track["category"] = t.category;
+    track["held_frames"] = t.held;
+    track["start_pixels"] = t.start_pixels;
     j["tracks"].push_back(std::move(track));
   }
   return j;
+}
+
+// One row per tracked instance, a cell per method: which tracks a category's score comes from,
+// which ran away for good (held < frames), and how much of the object their first frame showed.
+std::string tracks_section(const EvalResults& r) {
+  std::map<std::pair<int, int>, std::vector<const TrackSummary*>> rows;  // (scene, instance id)
+  for (size_t i = 0; i < r.methods.size(); ++i) {
+    for (const auto& t : r.methods[i].tracks) {
+      auto& cells = rows[{t.scene, t.instance_id}];
+      cells.resize(r.methods.size(), nullptr);
+      cells[i] = &t;
+    }
+  }
+  if (rows.empty()) return "";
+  std::string s =
+      "## Tracks\n\nA cell is 5°5cm (%) / IoU25 (%) / frames held: up to the track's last frame "
+      "with IoU > 25 %, so a track that ran away and never came back holds fewer frames than it "
+      "has. Visible: the object's mask pixels in the track's first frame.\n\n"
+      "| scene | category | visible (px) | frames |";
+  for (const auto& m : r.methods) s += " " + m.name + " |";
+  s += "\n|---|---|---|---|";
+  for (size_t i = 0; i < r.methods.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& [key, cells] : rows) {
+    const TrackSummary& any = **std::find_if(cells.begin(), cells.end(), [](auto* c) { return c; });
+    s += fmt::format("| {} | {} | {} | {} |", key.first, any.category, any.start_pixels,
+                     any.summary.frames);
+    for (const TrackSummary* c : cells) {
+      s += c ? fmt::format(" {} / {} / {} |", number(c->summary.percent_5deg_5cm),
+                           number(c->summary.percent_iou25), c->held)
+             : " - |";
+    }
+    s += "\n";
+  }
+  s += "\nTracks held to their last frame:";
+  for (size_t i = 0; i < r.methods.size(); ++i) {
+    const auto& tracks = r.methods[i].tracks;
+    const auto whole = std::count_if(tracks.begin(), tracks.end(), [](const TrackSummary& t) {
+      return t.held == t.summary.frames;
+    });
+    s += fmt::format("{} {} {} of {}", i > 0 ? "," : "", r.methods[i].name, whole, tracks.size());
+  }
+  return s + ".\n\n";
 }
 
 std::string stability_svg(const EvalResults& r) {
@@ -288,7 +334,7 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
   for (const auto& m : r.methods)
     md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
-  md += "\n";
+  md += "\n" + tracks_section(r);
   if (!r.samples.empty()) {
     md += "## Sample frames (green: GT box, red: ours, yellow: keypoints)\n\n";
     for (const auto& sample : r.samples)

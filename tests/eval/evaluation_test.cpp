@@ -1,12 +1,16 @@
 // `sixpack eval` end to end on a tiny generated benchmark with a briefly trained smoke model: every
-// method tracks every frame, and the numbers do not depend on how many threads track.
+// method tracks every frame, each track knows how much of its object the first frame showed, and
+// the numbers do not depend on how many threads track.
 #include "eval/evaluation.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <opencv2/core.hpp>
 
+#include "data/categories.h"
+#include "data/sequence_reader.h"
 #include "eval/eval_config.h"
 #include "train/train_config.h"
 #include "train/trainer.h"
@@ -48,6 +52,14 @@ std::string EvaluationTest::root;
 TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   const EvalResults r = run(1);
   ASSERT_EQ(r.categories, std::vector<std::string>{"mug"});
+  // The mug's visible pixels in the first frame, counted here from the scene's mask file.
+  const data::SequenceReader reader(data::list_sequences(root + "/sequences").at(0));
+  int mug_id = 0;
+  for (const auto& info : reader.instances()) {
+    if (data::category_by_id(info.category_id).name == "mug") mug_id = info.instance_id;
+  }
+  const int visible = cv::countNonZero(reader.frame(0).mask == mug_id);
+  ASSERT_GT(visible, 0);
   std::vector<std::string> names;
   for (const auto& m : r.methods) {
     names.push_back(m.name);
@@ -59,6 +71,8 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
     EXPECT_EQ(m.tracks[0].category, "mug");
     EXPECT_EQ(m.tracks[0].summary.percent_5deg_5cm, summary.percent_5deg_5cm) << m.name;
     EXPECT_EQ(m.tracks[0].summary.lost, summary.lost) << m.name;
+    EXPECT_EQ(m.tracks[0].start_pixels, visible) << m.name;
+    EXPECT_EQ(m.tracks[0].held, held_frames(m.by_category.at("mug").sequences().at(0))) << m.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"ICP", "no-anchor", "ours w/o temporal",
                                              "ours, centre anchor", "ours"}));

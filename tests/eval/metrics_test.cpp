@@ -154,6 +154,15 @@ TEST(MetricsTest, MergeEqualsOneAccumulator) {
   EXPECT_EQ(merged.sequences().size(), 2u);
 }
 
+TEST(MetricsTest, HeldFramesEndAtTheLastFrameWithIoU25) {
+  const FrameMetrics pass{false, 0, 0, 0.9}, fail{false, 0, 0, 0.2}, lost{true, NAN, NAN, 0};
+  EXPECT_EQ(held_frames({pass, fail, pass, lost, fail}), 3);  // a dip that recovers still holds
+  EXPECT_EQ(held_frames({pass, pass, pass}), 3);
+  EXPECT_EQ(held_frames({fail, lost}), 0);
+  EXPECT_EQ(held_frames({}), 0);
+  EXPECT_EQ(held_frames({FrameMetrics{false, 0, 0, 0.25}}), 0);  // IoU25 is strictly above
+}
+
 TEST(MetricsTest, SummaryJson) {
   MetricAccumulator acc;
   acc.add(frame(std::nullopt));

@@ -1,6 +1,6 @@
 // report.md for a method that has no model for some category: its cells there are "-", and its
 // overall is marked as covering fewer categories instead of reading as 0 %; the tracker options
-// of "ours" are named; report.json lists each track's scores.
+// of "ours" are named; report.json lists each track's scores, and report.md tabulates them.
 #include "eval/report.h"
 
 #include <gtest/gtest.h>
@@ -106,6 +106,34 @@ TEST_F(Report, MissingCategoryIsADashAndPartialOverallIsMarked) {
   EXPECT_EQ(track.at("category"), "mug");
   EXPECT_EQ(track.at("5deg5cm"), 100.0);
   EXPECT_FALSE(track.contains("stability_5deg5cm"));
+}
+
+TEST_F(Report, TracksShowWhichRanAwayAndHowVisibleTheyStarted) {
+  // ICP holds both tracks to the end; ours has no bowl and loses the mug after its second frame.
+  // Rows follow (scene, instance), not the order the tracks were listed in.
+  EvalResults r;
+  r.categories = {"bowl", "mug"};
+  r.methods.resize(2);
+  r.methods[0].name = "ICP";
+  r.methods[0].tracks = {{2, 2, "bowl", perfect_frames(4).summary(), 4, 0},
+                         {1, 6, "mug", perfect_frames(4).summary(), 4, 1500}};
+  const MetricAccumulator lets_go = tracks_passing(4, {2});
+  r.methods[1].name = "ours";
+  r.methods[1].tracks = {
+      {1, 6, "mug", lets_go.summary(), held_frames(lets_go.sequences()[0]), 1500}};
+  write_report(r, dir.string(), "test");
+  const std::string md = core::read_text(path("report.md"));
+  EXPECT_NE(md.find("| scene | category | visible (px) | frames | ICP | ours |\n|---|---|---|---|"
+                    "---|---|\n| 1 | mug | 1500 | 4 | 100.0 / 100.0 / 4 | 50.0 / 50.0 / 2 |\n"
+                    "| 2 | bowl | 0 | 4 | 100.0 / 100.0 / 4 | - |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("Tracks held to their last frame: ICP 2 of 2, ours 0 of 1."), std::string::npos)
+      << md;
+  const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
+  const auto& track = json.at("methods").at(1).at("tracks").at(0);
+  EXPECT_EQ(track.at("held_frames"), 2);
+  EXPECT_EQ(track.at("start_pixels"), 1500);
 }
 
 }  // namespace
