@@ -1,7 +1,7 @@
-seed: 4  # master seed: instances, pairs, weights, order
+seed: 2  # master seed: instances, pairs, weights, order
 run:
-  name: "camera"  # run directory name under run.root
-  root: "runs/c4"  # folder holding run directories
+  name: "cam_k32_s2"  # run directory name under run.root
+  root: "runs/s17/train"  # folder holding run directories
 data:
   category: "camera"  # category trained
   instances:
@@ -21,20 +21,24 @@ data:
   motion:
     max_angle_deg: 18.0  # relative motion: Euler U(+-a) per axis
     max_translation: 0.05  # relative motion: U(+-t) per axis, m
+  still_probability: 0.0  # share of still pairs: the same view twice, only the search cube placed anew (the keypoints must not follow the cube)
   prior_jitter: 0.02  # prior = GT + U(+-j) per axis, metres
   prior_rotation_deg: 18.0  # prior turned by Euler U(+-a) per axis
+  look_jitter: 0.04  # camera's look-at point: the target's centre + U(+-j) per axis, metres (larger: the target off the image centre and cut by its border, as in the sequences)
 frame:
   num_points: 500  # M: points sampled in the search cube
   min_points: 50  # fewer observed points: no object here
   anchor_grid: 5  # G: G^3 anchors (1: the no-anchor ablation)
   crop_size: 64  # S: RGB crop size, a multiple of 4
   cube_factor: 1.3  # search cube side / longest box side
+  cube_axes: "prior"  # the search cube's axes: the prior's (the paper), or the camera's (only the cube's centre follows the prior)
 model:
-  num_keypoints: 8  # K
+  num_keypoints: 32  # K
   rgb_features: 32  # per-pixel colour feature size
   recentred_pooling: false  # released code's re-centred pooling (ablation)
   width_divisor: 1  # divides hidden widths (tests only)
-  init: "runs/c3/same/camera/best.safetensors"  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
+  colour_slope: 0.0  # negative slope of the colour path's activations (0: ReLU, whose layers can die)
+  init: ""  # weights (.safetensors) a new run starts from, e.g. to train a model longer (empty: random weights from seed)
 loss:
   anc: 4.0  # weight of the anchor loss (1/N mean, cube units)
   mvc: 3.0  # weight of the multi-view consistency loss
@@ -47,17 +51,18 @@ loss:
   theta_scale: 0.01  # scale of rho's angle (symmetric classes)
 optim:
   name: "adam"  # optimiser
-  lr: 0.0005  # learning rate
+  lr: 0.001  # learning rate
   schedule: "cosine"  # learning rate over the run: constant, or a cosine from optim.lr to optim.lr_min
-  lr_min: 2e-05  # learning rate at the last step of a cosine schedule
+  lr_min: 5e-05  # learning rate at the last step of a cosine schedule
   momentum: 0.9  # SGD momentum
   weight_decay: 0.0  # L2 weight decay
   accumulate: 2  # pairs whose gradients make one step
   clip_norm: 10.0  # gradient-norm clip (0: off)
 schedule:
-  steps: 4000  # optimiser steps
+  steps: 8000  # optimiser steps
   log_every: 50  # steps between metrics.jsonl lines
   val_every: 1000  # steps between validations
   val_pairs: 32  # validation pairs (fixed, val instances)
+  val_seed: 0  # seed of the validation pairs, so runs of other seeds are scored on the same pairs (0: the master seed)
   checkpoint_every: 500  # steps between checkpoints
   keep_checkpoints: 3  # step checkpoints kept
