@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench12"  # report directory name under run.root
-  root: "runs/s13"  # folder holding run directories
+  root: "runs/s17"  # folder holding run directories
 sequences:
   root: "datasets/sequences_12"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
