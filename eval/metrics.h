@@ -63,12 +63,12 @@ struct Summary {
   nlohmann::json to_json() const;  // NaN becomes null
 };
 
-// Collects per-frame metrics, grouped into sequences (the stability curve indexes frames within a
-// sequence). Merging keeps every frame, so a merged summary equals one computed over all frames.
 // Frames a track held the object: up to and including its last frame with IoU > 25 % (0 when
 // none passes). A track that ran away and never came back holds fewer frames than it has.
 int64_t held_frames(const std::vector<FrameMetrics>& track);
 
+// Collects per-frame metrics, grouped into sequences (the stability curve indexes frames within a
+// sequence). Merging keeps every frame, so a merged summary equals one computed over all frames.
 class MetricAccumulator {
  public:
   void add(const FrameResult& frame) { add(evaluate_frame(frame)); }
