@@ -54,12 +54,14 @@ bool covers_fewer(const MethodResult& m, const EvalResults& r) {
   return m.by_category.size() < r.categories.size();
 }
 
-// "| category | metric | <method> ... |" and its rule.
-std::string table_header(const std::vector<MethodResult>& methods) {
-  std::string s = "| category | metric |";
+// "| <leading> ... | <method> ... |" and its rule.
+std::string table_header(const std::vector<MethodResult>& methods,
+                         const std::vector<std::string>& leading = {"category", "metric"}) {
+  std::string s = "|";
+  for (const auto& column : leading) s += " " + column + " |";
   for (const auto& m : methods) s += " " + m.name + " |";
-  s += "\n|---|---|";
-  for (size_t i = 0; i < methods.size(); ++i) s += "---|";
+  s += "\n|";
+  for (size_t i = 0; i < leading.size() + methods.size(); ++i) s += "---|";
   return s + "\n";
 }
 
@@ -231,12 +233,8 @@ std::string tracks_section(const EvalResults& r) {
   std::string s =
       "## Tracks\n\nA cell is 5°5cm (%) / IoU25 (%) / frames held: up to the track's last frame "
       "with IoU > 25 %, so a track that ran away and never came back holds fewer frames than it "
-      "has. Visible: the object's mask pixels in the track's first frame.\n\n"
-      "| scene | category | visible (px) | frames |";
-  for (const auto& m : r.methods) s += " " + m.name + " |";
-  s += "\n|---|---|---|---|";
-  for (size_t i = 0; i < r.methods.size(); ++i) s += "---|";
-  s += "\n";
+      "has. Visible: the object's mask pixels in the track's first frame.\n\n" +
+      table_header(r.methods, {"scene", "category", "visible (px)", "frames"});
   for (const auto& [key, cells] : rows) {
     const TrackSummary& any = **std::find_if(cells.begin(), cells.end(), [](auto* c) { return c; });
     s += fmt::format("| {} | {} | {} | {} |", key.first, any.category, any.start_pixels,
