@@ -119,7 +119,6 @@ struct Track {
   MetricAccumulator metrics;
   double seconds = 0;
   int64_t frames = 0;
-  int64_t start_pixels = 0;
 };
 
 uint64_t mix(uint64_t a, uint64_t b) {
@@ -341,8 +340,13 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
     std::map<std::string, int> drawn;
     std::vector<TrackResult> step(tracks.size());
+    std::vector<int64_t> start_pixels(reader.instances().size());  // every track starts at frame 0
     for (int f = 0; f < n; ++f) {
       const data::SequenceFrame frame = reader.frame(f);
+      if (f == 0) {
+        for (size_t i = 0; i < start_pixels.size(); ++i)
+          start_pixels[i] = cv::countNonZero(frame.mask == reader.instances()[i].instance_id);
+      }
       // Tracks are independent, so they run on `threads` threads; each result depends on its
       // own track alone, whatever the schedule.
       parallel_for(tracks.size(), threads, [&](size_t i) {
@@ -357,7 +361,6 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
                                                    mix(t.spec->noise_seed, s * 1000 + t.instance)),
                                         gt.extents);
         t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-        if (!t.started) t.start_pixels = cv::countNonZero(frame.mask == gt.instance_id);
         ++t.frames;
         t.started = true;
       });
@@ -388,7 +391,7 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
       m.tracks.push_back({static_cast<int>(s) + 1, reader.instances()[t.instance].instance_id,
                           t.category, t.metrics.summary(),
                           t.metrics.sequences().empty() ? 0 : held_frames(t.metrics.sequences()[0]),
-                          t.start_pixels});
+                          start_pixels[static_cast<size_t>(t.instance)]});
       m.seconds += t.seconds;
       m.frames += t.frames;
     }
