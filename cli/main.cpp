@@ -309,6 +309,12 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
                    "view change renewing the reference keypoints (0: every frame)")
       ->check(CLI::Range(0.0, 360.0))
       ->capture_default_str();
+  track_cmd
+      ->add_option("--cube-turn", track_options.cube_turn,
+                   "fraction of the turn from the reference keypoints' pose to the prediction that "
+                   "the search cube's axes take (1: the paper; the benchmark's bottle: 0)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
   int track_threads = 2;

@@ -1,5 +1,7 @@
 #include "eval/eval_config.h"
 
+#include <fmt/format.h>
+
 #include "data/categories.h"
 #include "data/instance_split.h"
 #include "data/scene_generator.h"
@@ -54,6 +56,11 @@ core::ConfigSchema make_schema() {
                "ours: the same for the frame-to-frame turn (radians)");
   s.add_double("tracker.keyframe_degrees", tracker.keyframe_degrees, 0, 360,
                "view change that renews the reference keypoints (0: every frame, 360: frame 0's)");
+  for (const auto& category : data::categories()) {
+    s.add_double("tracker.cube_turn." + category.name, tracker.cube_turn, 0, 1,
+                 "ours: fraction of the turn from the reference's pose to the prediction that "
+                 "the search cube's axes take (1: the paper's cube at the prediction)");
+  }
   s.add_bool("tracker.stratified", tracker.stratified,
              "systematic instead of random point sampling per frame, for ours");
   s.add_int("tracker.num_points", tracker.num_points, 0, 100000,
@@ -105,6 +112,24 @@ TrackerOptions tracker_options(const core::Config& c) {
   o.num_points = static_cast<int>(c.get_int("tracker.num_points"));
   o.stratified = c.get_bool("tracker.stratified");
   return o;
+}
+
+TrackerOptions with_category(TrackerOptions options, const core::Config& c,
+                             const data::Category& category) {
+  options.symmetric = category.symmetric;
+  options.cube_turn = c.get_double("tracker.cube_turn." + category.name);
+  return options;
+}
+
+std::string describe_categories(const core::Config& c) {
+  std::string text;
+  for (const auto& category : data::categories()) {
+    const double turn = c.get_double("tracker.cube_turn." + category.name);
+    if (turn < 1) {
+      text += fmt::format("; {}: search cube turn {:g} (1: the paper)", category.name, turn);
+    }
+  }
+  return text;
 }
 
 }  // namespace sixpack::eval

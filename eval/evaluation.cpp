@@ -280,7 +280,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
   }
   const std::vector<RunSpec> specs = run_specs(c, ours, no_anchor);
-  if (c.get_bool("methods.ours")) results.tracker = describe(tracker_options(c));
+  if (c.get_bool("methods.ours")) {
+    results.tracker = describe(tracker_options(c)) + describe_categories(c);
+  }
   std::vector<MethodResult> methods(specs.size());
   for (size_t i = 0; i < specs.size(); ++i) methods[i].name = specs[i].method;
 
@@ -327,10 +329,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         if (spec.models == nullptr) {
           t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed);
         } else if (spec.models->count(category.name)) {
-          TrackerOptions options = spec.options;
-          options.symmetric = category.symmetric;
-          t.tracker = std::make_unique<SixPackMethod>(spec.models->at(category.name),
-                                                      reader.intrinsics(), options, track_seed);
+          t.tracker =
+              std::make_unique<SixPackMethod>(spec.models->at(category.name), reader.intrinsics(),
+                                              with_category(spec.options, c, category), track_seed);
         } else {
           continue;
         }

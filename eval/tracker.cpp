@@ -191,9 +191,13 @@ TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
 
 TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   const core::Pose predicted = filter_.predict();
+  core::Pose cube = predicted;  // its axes turn only part of the way from the reference's pose
+  if (options_.cube_turn < 1 && !need_reference_) {
+    cube.R = core::interpolate(reference_pose_, predicted, options_.cube_turn).R;
+  }
   std::optional<Keypoints> detection = options_.candidate_search && !need_reference_
-                                           ? detect_with_search(rgb, depth, predicted)
-                                           : detect(rgb, depth, predicted, false);
+                                           ? detect_with_search(rgb, depth, cube)
+                                           : detect(rgb, depth, cube, false);
   if (!detection) return extrapolate(predicted);
   // Seen again after a lost stretch: re-centre on the object as at the first frame.
   if (need_reference_) return acquire(rgb, depth, predicted, false);

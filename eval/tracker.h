@@ -61,6 +61,11 @@ struct TrackerOptions {
   // 360 never (the released code's frame-0 reference), in between a keyframe chain. On the
   // validation sequences 10 raised IoU25 by 2-3 points over 0 and left 5°5cm as it was.
   double keyframe_degrees = 10.0;
+  // How far the search cube's axes turn from the reference's pose towards the prediction: 1 is
+  // the paper's cube at the prediction; below 1 an error of the last estimate turns the cube
+  // (which the keypoints partly follow) only that fraction, and at 0 the axes change only when
+  // the reference is renewed. The cube's centre always follows the prediction.
+  double cube_turn = 1.0;
   int init_rounds = 10;  // T of the initial refinement
   // Points sampled in the search cube per frame; 0: as many as the model was trained with.
   // Pooling averages over points, so more points lower the keypoints' sampling noise.

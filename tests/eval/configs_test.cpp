@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/config.h"
+#include "data/categories.h"
 #include "eval/eval_config.h"
 #include "eval/tracker.h"
 #include "train/train_config.h"
@@ -53,6 +54,24 @@ TEST(EvalConfig, TrackerKeysReachTheTrackerAndDefaultToItsDefaults) {
   EXPECT_EQ(set.num_points, 700);
   EXPECT_EQ(set.measurement_gain, 0.4);
   EXPECT_EQ(set.velocity_gain, 0.3);
+}
+
+TEST(EvalConfig, EachCategoryGetsItsOwnCubeTurnAndSymmetry) {
+  const core::Config config = core::Config::defaults(
+      eval_schema(), {"tracker.cube_turn.bottle=0", "tracker.cube_turn.mug=0.25"});
+  TrackerOptions base;
+  base.temporal = false;  // a method's own options pass through
+  for (const auto& category : data::categories()) {
+    const TrackerOptions o = with_category(base, config, category);
+    EXPECT_FALSE(o.temporal);
+    EXPECT_EQ(o.symmetric, category.symmetric) << category.name;
+    const double expected = category.name == "bottle" ? 0.0 : category.name == "mug" ? 0.25 : 1.0;
+    EXPECT_EQ(o.cube_turn, expected) << category.name;
+  }
+  EXPECT_EQ(
+      describe_categories(config),
+      "; bottle: search cube turn 0 (1: the paper); mug: search cube turn 0.25 (1: the paper)");
+  EXPECT_EQ(describe_categories(core::Config::defaults(eval_schema())), "");
 }
 
 TEST(EvalConfig, FilmedInstanceCountsReachTheSequencesAndDefaultToTheGenerators) {

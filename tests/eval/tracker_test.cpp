@@ -7,6 +7,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <random>
+#include <vector>
 
 #include "core/kabsch.h"
 
@@ -169,11 +170,13 @@ struct ExactDetector {
   Eigen::Vector3d jump = Eigen::Vector3d::Zero();  // added to every keypoint (a detector failure)
   Keypoints object =
       (Keypoints(5, 3) << 0.03, 0, 0, -0.03, 0, 0, 0, 0.04, 0, 0, -0.04, 0.01, 0, 0, -0.01)
-          .finished();  // centroid at the object's origin
+          .finished();            // centroid at the object's origin
+  std::vector<core::Pose> cubes;  // every search cube it was given
 
   KeypointDetector as_detector() {
     return [this](const cv::Mat&, const cv::Mat&, const core::Pose& prior, const Eigen::Vector3d&,
                   bool) -> std::optional<Keypoints> {
+      cubes.push_back(prior);
       if (hidden || (prior.t - truth.t).norm() > 0.05) return std::nullopt;
       Keypoints camera = (object * truth.R.transpose()).rowwise() + (truth.t + jump).transpose();
       return camera;
@@ -207,6 +210,31 @@ TEST(TrackerWithExactKeypoints, RecoversEveryPoseExactly) {
       ASSERT_FALSE(r.lost) << "frame " << i;
       // 1e-7: the floor of rotation_angle's acos near 1, not a tracking error.
       expect_same_pose(r.pose, detector.truth, 1e-7);
+    }
+  }
+}
+
+TEST(TrackerWithExactKeypoints, CubeTurnsTheGivenFractionFromTheReferenceToThePrediction) {
+  for (const double cube_turn : {0.0, 0.5}) {
+    ExactDetector detector;
+    TrackerOptions options = exact_options(false);  // prediction: the previous pose
+    options.cube_turn = cube_turn;
+    KeypointTracker tracker(detector.as_detector(), options);
+    tracker.init(no_image(), no_image(), detector.truth, Eigen::Vector3d::Ones());
+    const core::Pose reference = detector.truth;
+    // 1 degree a frame: the reference (10 degrees of view change) is not renewed in 5 frames.
+    for (int i = 1; i <= 5; ++i) {
+      const core::Pose previous = detector.truth;
+      detector.truth = steady_step(detector.truth);
+      detector.cubes.clear();
+      expect_same_pose(tracker.track(no_image(), no_image()).pose, detector.truth, 1e-7);
+      ASSERT_EQ(detector.cubes.size(), 1U);
+      const core::Pose& cube = detector.cubes.front();
+      EXPECT_NEAR(core::rotation_angle(reference.R, cube.R), cube_turn * (i - 1) * M_PI / 180,
+                  1e-7);
+      EXPECT_LT(core::rotation_angle(core::interpolate(reference, previous, cube_turn).R, cube.R),
+                1e-7);
+      EXPECT_LT((cube.t - previous.t).norm(), 1e-12);  // the centre follows the prediction
     }
   }
 }
