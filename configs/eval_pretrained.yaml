@@ -21,3 +21,9 @@ no_anchor:
   can: models/pretrained/can_noanchor/weights.safetensors
   laptop: models/pretrained/laptop_noanchor/weights.safetensors
   mug: models/pretrained/mug_noanchor/weights.safetensors
+tracker:
+  # The bottle's search cube keeps the reference keypoints' axes until they are renewed: on the
+  # two ten-scene validation sets ours' 5°5cm for the bottle rose 11.6 points [+2.4, +23.0]
+  # (20 tracks); the other categories did not gain (docs/architecture.md, "search cube's axes").
+  cube_turn:
+    bottle: 0
