@@ -30,8 +30,6 @@ robustness:
 report:
   sample_frames: 0
 tracker:
-  # The bottle's search cube keeps the reference keypoints' axes until they are renewed: on the
-  # two ten-scene validation sets ours' 5°5cm for the bottle rose 11.6 points [+2.4, +23.0]
-  # (20 tracks); the other categories did not gain (docs/architecture.md, "search cube's axes").
+  # The bottle's search cube keeps the reference's axes (why: configs/eval_pretrained.yaml).
   cube_turn:
     bottle: 0

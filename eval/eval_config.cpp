@@ -9,6 +9,10 @@
 namespace sixpack::eval {
 
 namespace {
+std::string cube_turn_key(const data::Category& category) {
+  return "tracker.cube_turn." + category.name;
+}
+
 core::ConfigSchema make_schema() {
   core::ConfigSchema s;
   s.add_int("seed", 1, 0, INT64_MAX, "seed of the initial-pose noise and frame sampling");
@@ -57,7 +61,7 @@ core::ConfigSchema make_schema() {
   s.add_double("tracker.keyframe_degrees", tracker.keyframe_degrees, 0, 360,
                "view change that renews the reference keypoints (0: every frame, 360: frame 0's)");
   for (const auto& category : data::categories()) {
-    s.add_double("tracker.cube_turn." + category.name, tracker.cube_turn, 0, 1,
+    s.add_double(cube_turn_key(category), tracker.cube_turn, 0, 1,
                  "ours: fraction of the turn from the reference's pose to the prediction that "
                  "the search cube's axes take (1: the paper's cube at the prediction)");
   }
@@ -117,14 +121,14 @@ TrackerOptions tracker_options(const core::Config& c) {
 TrackerOptions with_category(TrackerOptions options, const core::Config& c,
                              const data::Category& category) {
   options.symmetric = category.symmetric;
-  options.cube_turn = c.get_double("tracker.cube_turn." + category.name);
+  options.cube_turn = c.get_double(cube_turn_key(category));
   return options;
 }
 
 std::string describe_categories(const core::Config& c) {
   std::string text;
   for (const auto& category : data::categories()) {
-    const double turn = c.get_double("tracker.cube_turn." + category.name);
+    const double turn = c.get_double(cube_turn_key(category));
     if (turn < 1) {
       text += fmt::format("; {}: search cube turn {:g} (1: the paper)", category.name, turn);
     }

@@ -191,7 +191,9 @@ TrackResult KeypointTracker::extrapolate(const core::Pose& predicted) {
 
 TrackResult KeypointTracker::track(const cv::Mat& rgb, const cv::Mat& depth) {
   const core::Pose predicted = filter_.predict();
-  core::Pose cube = predicted;  // its axes turn only part of the way from the reference's pose
+  // The cube's axes turn only part of the way from the reference's pose; at 1 they are the
+  // prediction's exactly (interpolating would round them).
+  core::Pose cube = predicted;
   if (options_.cube_turn < 1 && !need_reference_) {
     cube.R = core::interpolate(reference_pose_, predicted, options_.cube_turn).R;
   }
