@@ -78,6 +78,10 @@ core::ConfigSchema make_schema() {
   s.add_double("icp.voxel", 0.004, 0, 0.1, "downsampling voxel, metres");
   s.add_int("icp.points", 2000, 50, 100000, "points cropped from the search cube");
   s.add_int("report.sample_frames", 3, 0, 100, "frames drawn per category");
+  s.add_int("report.solo_frames", 100, 0, 100000,
+            "speed alone: frames of each category's first track timed one object at a time "
+            "(0: off)");
+  s.add_int("report.solo_threads", 2, 1, 2, "speed alone: threads the network's products use");
   s.add_int("report.resamples", 2000, 0, 1000000,
             "bootstrap resamples of the tracks for confidence intervals (0: none)");
   s.add_double("report.confidence", 0.95, 0.5, 0.999, "level of the confidence intervals");

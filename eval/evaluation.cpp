@@ -7,8 +7,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <set>
 #include <thread>
 
+#include "autograd/product_threads.h"
 #include "core/errors.h"
 #include "core/io.h"
 #include "data/categories.h"
@@ -263,6 +265,53 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
   return data::list_sequences(root);
 }
 
+// Sets the calling thread's product threads for a scope.
+class ProductThreadsScope {
+ public:
+  explicit ProductThreadsScope(int threads) : saved_(autograd::product_threads()) {
+    autograd::set_product_threads(threads);
+  }
+  ~ProductThreadsScope() { autograd::set_product_threads(saved_); }
+  ProductThreadsScope(const ProductThreadsScope&) = delete;
+  ProductThreadsScope& operator=(const ProductThreadsScope&) = delete;
+
+ private:
+  int saved_;
+};
+
+// Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
+// one track at a time from its GT pose, the products split over `threads` threads. Only init and
+// track are timed, as in the main runs.
+MethodResult time_alone(const data::SequenceReader& reader,
+                        const std::map<std::string, LoadedModel>& ours, const core::Config& c,
+                        int frames, int threads) {
+  const ProductThreadsScope scope(threads);
+  MethodResult m;
+  m.name = "ours, one object alone";
+  const int n = std::min(frames, reader.size());
+  std::set<std::string> timed;
+  for (size_t i = 0; i < reader.instances().size(); ++i) {
+    const auto& category = data::category_by_id(reader.instances()[i].category_id);
+    if (!ours.count(category.name) || !timed.insert(category.name).second) continue;
+    SixPackMethod method(ours.at(category.name), reader.intrinsics(),
+                         with_category(tracker_options(c), c, category),
+                         static_cast<uint64_t>(c.get_int("seed")));
+    for (int f = 0; f < n; ++f) {
+      const data::SequenceFrame frame = reader.frame(f);
+      const auto& gt = frame.instances[i];
+      const auto start = Clock::now();
+      if (f == 0) {
+        method.init(frame, gt.pose, gt.extents);
+      } else {
+        method.track(frame);
+      }
+      m.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+      ++m.frames;
+    }
+  }
+  return m;
+}
+
 }  // namespace
 
 EvalResults evaluate(const core::Config& c, const std::string& out_dir,
@@ -409,6 +458,11 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         results.dropped_frames.push_back(std::move(methods[r]));
         break;
     }
+  }
+  const auto solo_frames = static_cast<int>(c.get_int("report.solo_frames"));
+  if (c.get_bool("methods.ours") && solo_frames > 0 && !readers.empty()) {
+    results.solo_threads = static_cast<int>(c.get_int("report.solo_threads"));
+    results.solo = time_alone(readers[0], ours, c, solo_frames, results.solo_threads);
   }
   results.sequences = static_cast<int>(readers.size());
   results.drop_fraction = c.get_double("robustness.drop_fraction");

@@ -44,6 +44,10 @@ struct EvalResults {
   std::vector<MethodResult> dropped_frames;  // ours on sequences with frames removed (0 or 1)
   std::vector<std::string> categories;       // evaluated, in NOCS order
   std::vector<SampleImage> samples;
+  // "ours" timed as the speed target asks: one object at a time with nothing else running, the
+  // network's products split over `solo_threads` threads (report.solo_frames; frames 0: not run).
+  MethodResult solo;
+  int solo_threads = 0;
   std::vector<std::string> notes;  // what was skipped and why
   std::string tracker;             // the options "ours" ran with (eval::describe)
   int sequences = 0;

@@ -309,6 +309,16 @@ std::string robustness_section(const EvalResults& r) {
   return s + "\n";
 }
 
+// The speed target's setting, unlike the table's tracks, which share the cores with each other.
+std::string solo_speed_line(const EvalResults& r) {
+  if (r.solo.frames == 0) return "";
+  return fmt::format(
+      "\nOurs alone, one object at a time with nothing else tracking and the network's products "
+      "split over {} thread(s) (`sixpack track`'s default is 2): {:.1f} frames/s over {} frames "
+      "(the first frames of each category's first track in the first scene).\n",
+      r.solo_threads, r.solo.frames_per_second(), r.solo.frames);
+}
+
 }  // namespace
 
 void write_report(const EvalResults& r, const std::string& out_dir, const std::string& context) {
@@ -332,6 +342,7 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
   for (const auto& m : r.methods)
     md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
+  md += solo_speed_line(r);
   md += "\n" + tracks_section(r);
   if (!r.samples.empty()) {
     md += "## Sample frames (green: GT box, red: ours, yellow: keypoints)\n\n";
@@ -351,6 +362,12 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   for (const auto& m : r.dropped_frames)
     j["robustness"]["dropped_frames"].push_back(method_json(m));
   if (!intervals.is_null()) j["intervals"] = std::move(intervals);
+  if (r.solo.frames > 0) {
+    j["speed_alone"] = {{"threads", r.solo_threads},
+                        {"frames", r.solo.frames},
+                        {"seconds", r.solo.seconds},
+                        {"frames_per_second", r.solo.frames_per_second()}};
+  }
   for (const auto& s : r.samples)
     j["samples"].push_back({{"category", s.category}, {"path", s.path}});
   core::write_text_atomic(out_dir + "/stability.svg", stability_svg(r));

@@ -1,6 +1,6 @@
 // `sixpack eval` end to end on a tiny generated benchmark with a briefly trained smoke model: every
-// method tracks every frame, each track knows how much of its object the first frame showed, and
-// the numbers do not depend on how many threads track.
+// method tracks every frame, each track knows how much of its object the first frame showed, ours
+// is also timed alone, and the numbers do not depend on how many threads track.
 #include "eval/evaluation.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 
+#include "autograd/product_threads.h"
 #include "data/categories.h"
 #include "data/sequence_reader.h"
 #include "eval/eval_config.h"
@@ -40,7 +41,8 @@ class EvaluationTest : public ::testing::Test {
         {"run.root=" + root, "sequences.root=" + root + "/sequences", "sequences.scenes=1",
          "sequences.frames=6", "models.mug=" + root + "/model", "no_anchor.mug=" + root + "/model",
          "robustness.seeds=1", "robustness.drop_fraction=0.34", "report.sample_frames=1",
-         "report.resamples=500", "report.confidence=0.9", "threads=" + std::to_string(threads)});
+         "report.resamples=500", "report.confidence=0.9", "report.solo_frames=4",
+         "threads=" + std::to_string(threads)});
     const std::string out = root + "/report_" + std::to_string(threads);
     fs::create_directories(out);
     return evaluate(config, out);
@@ -83,6 +85,12 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   EXPECT_EQ(r.intervals.resamples, 500);  // the report's bootstrap follows the config
   EXPECT_EQ(r.intervals.level, 0.9);
   EXPECT_EQ(r.intervals.seed, 1u);
+  // Timed alone: the first 4 frames of the one mug, on two product threads, which the calling
+  // thread gets back afterwards.
+  EXPECT_EQ(r.solo.frames, 4);
+  EXPECT_GT(r.solo.seconds, 0);
+  EXPECT_EQ(r.solo_threads, 2);
+  EXPECT_EQ(autograd::product_threads(), 1);
 }
 
 TEST_F(EvaluationTest, ThreadsDoNotChangeTheNumbers) {

@@ -136,5 +136,27 @@ TEST_F(Report, TracksShowWhichRanAwayAndHowVisibleTheyStarted) {
   EXPECT_EQ(track.at("start_pixels"), 1500);
 }
 
+TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
+  EvalResults r;
+  r.categories = {"mug"};
+  r.methods.resize(1);
+  r.methods[0].name = "ours";
+  write_report(r, dir.string(), "test");
+  EXPECT_EQ(core::read_text(path("report.md")).find("Ours alone"), std::string::npos);
+  EXPECT_FALSE(nlohmann::json::parse(core::read_text(path("report.json"))).contains("speed_alone"));
+  r.solo.frames = 300;  // 300 frames in 2.5 s: 120 frames/s
+  r.solo.seconds = 2.5;
+  r.solo_threads = 2;
+  write_report(r, dir.string(), "test");
+  const std::string md = core::read_text(path("report.md"));
+  EXPECT_NE(md.find("split over 2 thread(s) (`sixpack track`'s default is 2): 120.0 frames/s over "
+                    "300 frames"),
+            std::string::npos)
+      << md;
+  const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
+  EXPECT_EQ(json.at("speed_alone").at("frames"), 300);
+  EXPECT_DOUBLE_EQ(json.at("speed_alone").at("frames_per_second").get<double>(), 120.0);
+}
+
 }  // namespace
 }  // namespace sixpack::eval
