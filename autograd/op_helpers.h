@@ -13,7 +13,7 @@ namespace sixpack::autograd::detail {
 inline constexpr double kSplitMultiplyAdds = 1 << 17;
 
 // Runs part(begin, count) over the rows of a [rows, cols] product of depth `depth`: once over all
-// rows, or, when product_threads() is 2 and the product is large, over two halves on two threads.
+// rows, or, when product_threads() is 2 and the product is large, over two halves (run_halves).
 // Eigen computes a row-major product as its column-major transpose, whose micro-kernel takes 4
 // columns (8 with AVX-512) at a time and sums each over depth blocks that depend on the depth
 // only; a split at a multiple of 8 rows therefore sums every element in the same order as one
@@ -27,8 +27,7 @@ void split_rows(Eigen::Index rows, Eigen::Index cols, Eigen::Index depth, const 
     part(Eigen::Index{0}, rows);
     return;
   }
-#pragma omp parallel for num_threads(2) schedule(static, 1)
-  for (int p = 0; p < 2; ++p) part(p == 0 ? 0 : half, p == 0 ? half : rows - half);
+  run_halves([&](int h) { part(h == 0 ? 0 : half, h == 0 ? half : rows - half); });
 }
 
 // dst = a * b, dst row-major and sized, aliasing neither.

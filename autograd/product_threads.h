@@ -3,6 +3,7 @@
 // conv2d) can be split over two threads. Off by default, so evaluation, which runs one track per
 // core, keeps each product on its own thread. The split cannot change a result (see
 // detail::assign_product in autograd/op_helpers.h): one or two threads give the same bits.
+#include <functional>
 
 namespace sixpack::autograd {
 
@@ -10,4 +11,14 @@ namespace sixpack::autograd {
 void set_product_threads(int threads);
 int product_threads();
 
+namespace detail {
+
+// Runs half(0) on the calling thread and half(1) on its helper thread, or on the calling thread
+// too when the helper has not taken it by the time half(0) is done: on a machine whose cores are
+// busy with other work a fixed split would wait for the helper to be scheduled at every product,
+// while this one degrades to one thread's speed. Returns when both halves are done; each runs
+// exactly once.
+void run_halves(const std::function<void(int half)>& half);
+
+}  // namespace detail
 }  // namespace sixpack::autograd

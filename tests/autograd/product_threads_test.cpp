@@ -1,12 +1,16 @@
 // Products split over two threads give the same bits as on one (autograd/product_threads.h),
 // forward and backward, for shapes whose rows are not a multiple of the split and for each op
-// that splits.
+// that splits; the helper thread takes its half when it can, and every half runs once.
 #include "autograd/product_threads.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <functional>
 #include <thread>
+#include <vector>
 
 #include "autograd/gradcheck.h"
 #include "autograd/ops.h"
@@ -78,6 +82,32 @@ TEST(ProductThreads, SettingIsPerThreadAndChecked) {
   EXPECT_EQ(other, 1);
   set_product_threads(1);
   EXPECT_THROW(set_product_threads(0), core::Error);
+}
+
+TEST(ProductThreads, HelperRunsTheSecondHalfAlongside) {
+  // half(0) waits (up to 10 s) for half(1) to start, which only another thread can do then.
+  std::atomic<bool> second_started{false};
+  std::thread::id second_thread;
+  detail::run_halves([&](int h) {
+    if (h == 1) {
+      second_thread = std::this_thread::get_id();
+      second_started = true;
+      return;
+    }
+    for (int i = 0; i < 10000 && !second_started; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  });
+  ASSERT_TRUE(second_started);
+  EXPECT_NE(second_thread, std::this_thread::get_id());
+}
+
+TEST(ProductThreads, EveryHalfRunsOnceWhicheverThreadTakesIt) {
+  // Tiny halves, so the calling thread often finishes first and takes the second half itself.
+  constexpr size_t kTasks = 20000;
+  std::vector<int> runs(2 * kTasks, 0);
+  for (size_t task = 0; task < kTasks; ++task)
+    detail::run_halves([&](int h) { ++runs[2 * task + static_cast<size_t>(h)]; });
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), 1), static_cast<long>(runs.size()));
 }
 
 }  // namespace
