@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench"  # report directory name under run.root
-  root: "runs/s18"  # folder holding run directories
+  root: "runs/s19"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -65,5 +65,7 @@ icp:
   points: 2000  # points cropped from the search cube
 report:
   sample_frames: 3  # frames drawn per category
+  solo_frames: 100  # speed alone: frames of each category's first track timed one object at a time (0: off)
+  solo_threads: 2  # speed alone: threads the network's products use
   resamples: 2000  # bootstrap resamples of the tracks for confidence intervals (0: none)
   confidence: 0.95  # level of the confidence intervals
