@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <memory>
 #include <thread>
+#include <utility>
 
 #include "core/errors.h"
 
@@ -47,16 +49,28 @@ class Helper {
     claimed_.store(false, std::memory_order_release);  // publishes task_ and done_
     generation_.fetch_add(1, std::memory_order_release);
     generation_.notify_one();
-    half(0);
+    try {
+      half(0);
+    } catch (...) {
+      finish(false);  // the helper may be using the caller's data: let it end first
+      throw;
+    }
+    finish(true);
+  }
+
+ private:
+  // Runs the second half here if the helper has not taken it (when `run_late_half`), else waits
+  // for the helper and rethrows what its half threw.
+  void finish(bool run_late_half) {
     if (!claimed_.exchange(true, std::memory_order_acq_rel)) {
-      half(1);  // the helper is late: not worth waiting for
+      if (run_late_half) (*task_)(1);  // the helper is late: not worth waiting for
       return;
     }
     spin_until([&] { return done_.load(std::memory_order_acquire); });
     done_.wait(false, std::memory_order_acquire);
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
 
- private:
   void loop() {
     uint64_t seen = 0;
     while (true) {
@@ -65,7 +79,11 @@ class Helper {
       seen = generation_.load(std::memory_order_acquire);
       if (stop_.load(std::memory_order_acquire)) return;
       if (!claimed_.exchange(true, std::memory_order_acq_rel)) {
-        (*task_)(1);
+        try {
+          (*task_)(1);
+        } catch (...) {
+          error_ = std::current_exception();  // published by done_
+        }
         done_.store(true, std::memory_order_release);
         done_.notify_one();
       }
@@ -73,6 +91,7 @@ class Helper {
   }
 
   const std::function<void(int)>* task_ = nullptr;
+  std::exception_ptr error_;  // thrown by the helper's half
   std::atomic<uint64_t> generation_{0};
   std::atomic<bool> claimed_{true};
   std::atomic<bool> done_{true};

@@ -110,5 +110,20 @@ TEST(ProductThreads, EveryHalfRunsOnceWhicheverThreadTakesIt) {
   EXPECT_EQ(std::count(runs.begin(), runs.end(), 1), static_cast<long>(runs.size()));
 }
 
+TEST(ProductThreads, WhatEitherHalfThrowsReachesTheCaller) {
+  for (const int throwing : {0, 1}) {
+    EXPECT_THROW(detail::run_halves([&](int h) {
+                   if (h == throwing) throw core::Error("half failed");
+                 }),
+                 core::Error)
+        << throwing;
+  }
+  int runs = 0;  // and the helper still works afterwards
+  detail::run_halves([&](int h) {
+    if (h == 0) ++runs;
+  });
+  EXPECT_EQ(runs, 1);
+}
+
 }  // namespace
 }  // namespace sixpack::autograd
