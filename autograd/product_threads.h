@@ -11,6 +11,20 @@ namespace sixpack::autograd {
 void set_product_threads(int threads);
 int product_threads();
 
+// Sets the calling thread's product threads for a scope, then restores what was set before.
+class ProductThreadsScope {
+ public:
+  explicit ProductThreadsScope(int threads) : saved_(product_threads()) {
+    set_product_threads(threads);
+  }
+  ~ProductThreadsScope() { set_product_threads(saved_); }
+  ProductThreadsScope(const ProductThreadsScope&) = delete;
+  ProductThreadsScope& operator=(const ProductThreadsScope&) = delete;
+
+ private:
+  int saved_;
+};
+
 namespace detail {
 
 // Runs half(0) on the calling thread and half(1) on its helper thread, or on the calling thread

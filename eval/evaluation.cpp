@@ -265,29 +265,14 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
   return data::list_sequences(root);
 }
 
-// Sets the calling thread's product threads for a scope.
-class ProductThreadsScope {
- public:
-  explicit ProductThreadsScope(int threads) : saved_(autograd::product_threads()) {
-    autograd::set_product_threads(threads);
-  }
-  ~ProductThreadsScope() { autograd::set_product_threads(saved_); }
-  ProductThreadsScope(const ProductThreadsScope&) = delete;
-  ProductThreadsScope& operator=(const ProductThreadsScope&) = delete;
-
- private:
-  int saved_;
-};
-
 // Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
 // one track at a time from its GT pose, the products split over `threads` threads. Only init and
 // track are timed, as in the main runs.
 MethodResult time_alone(const data::SequenceReader& reader,
                         const std::map<std::string, LoadedModel>& ours, const core::Config& c,
                         int frames, int threads) {
-  const ProductThreadsScope scope(threads);
+  const autograd::ProductThreadsScope scope(threads);
   MethodResult m;
-  m.name = "ours, one object alone";
   const int n = std::min(frames, reader.size());
   std::set<std::string> timed;
   for (size_t i = 0; i < reader.instances().size(); ++i) {

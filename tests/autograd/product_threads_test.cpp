@@ -74,7 +74,7 @@ TEST(ProductThreads, Conv2dGivesTheSameBits) {
                    {{2, 72, 20, 20}, {40, 72, 1, 1}, {40}});
 }
 
-TEST(ProductThreads, SettingIsPerThreadAndChecked) {
+TEST(ProductThreads, SettingIsPerThreadCheckedAndScoped) {
   set_product_threads(5);
   EXPECT_EQ(product_threads(), 2);
   int other = 0;
@@ -82,6 +82,11 @@ TEST(ProductThreads, SettingIsPerThreadAndChecked) {
   EXPECT_EQ(other, 1);
   set_product_threads(1);
   EXPECT_THROW(set_product_threads(0), core::Error);
+  {
+    const ProductThreadsScope scope(2);
+    EXPECT_EQ(product_threads(), 2);
+  }
+  EXPECT_EQ(product_threads(), 1);  // restored when the scope ends
 }
 
 TEST(ProductThreads, HelperRunsTheSecondHalfAlongside) {
