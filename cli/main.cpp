@@ -26,6 +26,7 @@
 #include "eval/tracker.h"
 #include "render/frame_io.h"
 #include "render/renderer.h"
+#include "train/colour_cut.h"
 #include "train/train_config.h"
 #include "train/trainer.h"
 
@@ -287,7 +288,8 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
 
   auto* track_cmd =
       app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
-  track_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
+  track_cmd->add_option("--checkpoint", weights, "run or model folder, or .safetensors")
+      ->required();
   track_cmd->add_option("--sequence", sequence, "scene folder in the NOCS layout")->required();
   track_cmd->add_option("--instance", instance, "instance id (meta files)");
   track_cmd->add_option("--init-pose", init_pose,
@@ -326,11 +328,23 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       "sensitivity",
       "how much a model's keypoints follow the search cube instead of the object, and turn with "
       "the object when the view changes");
-  sensitivity_cmd->add_option("--checkpoint", weights, "run directory or .safetensors")->required();
+  sensitivity_cmd->add_option("--checkpoint", weights, "run or model folder, or .safetensors")
+      ->required();
   sensitivity_cmd->add_option("--sequences", sequences_root, "folder of NOCS-layout scenes")
       ->required();
   sensitivity_cmd->add_option("--every", every, "probe every N-th frame")
       ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+
+  int64_t cut_pairs = 256;
+  auto* cut_cmd = app.add_subcommand(
+      "cut-colour",
+      "write a trained model without its colour path, if that gives the same keypoints to the "
+      "last bit on its validation pairs (for models whose colour layer died in training)");
+  cut_cmd->add_option("model", weights, "run or model folder, or .safetensors")->required();
+  cut_cmd->add_option("--out", out, "folder for config.yaml and weights.safetensors")->required();
+  cut_cmd->add_option("--pairs", cut_pairs, "validation pairs compared (two frames each)")
+      ->check(CLI::Range(int64_t{1}, int64_t{100000}))
       ->capture_default_str();
 
   auto* render_cmd = app.add_subcommand("render", "render one mesh at one pose to PNGs");
@@ -371,6 +385,14 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       return run_track(weights, sequence, instance, init_pose, out, track_options);
     }
     if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);
+    if (*cut_cmd) {
+      const train::ColourCut cut = train::cut_colour(weights, out, cut_pairs);
+      fmt::print(
+          "{}: same confidences and keypoints on all {} validation frames without colour; "
+          "wrote {}\n",
+          cut.weights, cut.frames, cut.out_dir);
+      return 0;
+    }
     if (*render_cmd) return run_render(mesh, pose, intrinsics, out);
     if (*make_cmd) return run_data_make(config_path, overrides, out, pairs);
     if (*seq_cmd) return run_data_sequences(config_path, overrides);

@@ -1,6 +1,6 @@
 #pragma once
-// Trained models for tracking: a run directory (config.yaml + best.safetensors, else the latest
-// checkpoint) or a weights file with the run's config.yaml beside it.
+// Trained models for tracking: a run or model folder, or a weights file with the run's config.yaml
+// beside it (train::model_files).
 #include <memory>
 #include <string>
 

@@ -16,6 +16,10 @@ struct NetConfig {
   // is DenseFusion's ReLU, with which a whole colour layer can die: then no colour reaches the
   // keypoints and no gradient the RGB encoder.
   double colour_slope = 0.0;
+  // false: no colour path at all (no RGB encoder, col1 = 0; col2 keeps its bias). A model whose
+  // trained col1 never fires gives the same keypoints without it (train/colour_cut.h), at about
+  // two thirds of the cost.
+  bool colour = true;
 
   int width(int channels) const {
     return channels / width_divisor > 0 ? channels / width_divisor : 1;

@@ -9,7 +9,7 @@ void add_point_fusion(autograd::ParameterStore<T>& store, const NetConfig& confi
                       std::mt19937_64& rng) {
   const int c64 = config.width(64), c128 = config.width(128), c256 = config.width(256);
   add_linear(store, "fusion.geo1", 3, c64, rng);
-  add_linear(store, "fusion.col1", config.rgb_features, c64, rng);
+  if (config.colour) add_linear(store, "fusion.col1", config.rgb_features, c64, rng);
   add_linear(store, "fusion.geo2", c64, c128, rng);
   add_linear(store, "fusion.col2", c64, c128, rng);
   add_linear(store, "fusion.mix", 2 * c128, c256, rng);
@@ -22,7 +22,9 @@ Var<T> point_fusion(const ParameterLookup<T>& params, const NetConfig& config, c
                     const Var<T>& colour) {
   using autograd::relu;
   const Var<T> geo1 = relu(apply_linear(params, "fusion.geo1", points));
-  const Var<T> col1 = colour_activation(config, apply_linear(params, "fusion.col1", colour));
+  const Var<T> col1 = config.colour
+                          ? colour_activation(config, apply_linear(params, "fusion.col1", colour))
+                          : autograd::constant(core::Tensor<T>({points.size(0), config.width(64)}));
   const Var<T> geo2 = relu(apply_linear(params, "fusion.geo2", geo1));
   const Var<T> col2 = colour_activation(config, apply_linear(params, "fusion.col2", col1));
   const Var<T> stage1 = autograd::concat<T>({geo1, col1}, 1);

@@ -9,12 +9,13 @@
 
 namespace sixpack::models {
 
-// Registers fusion.geo1, geo2, col1, col2, mix, all1, all2.
+// Registers fusion.geo1, geo2, col1 (only with config.colour), col2, mix, all1, all2.
 template <typename T>
 void add_point_fusion(autograd::ParameterStore<T>& store, const NetConfig& config,
                       std::mt19937_64& rng);
 
-// points: [M, 3], colour: [M, rgb_features] -> phi [M, point_feature_size()].
+// points: [M, 3], colour: [M, rgb_features] (unused without config.colour: col1 is then zero)
+// -> phi [M, point_feature_size()].
 template <typename T>
 Var<T> point_fusion(const ParameterLookup<T>& params, const NetConfig& config, const Var<T>& points,
                     const Var<T>& colour);

@@ -48,7 +48,8 @@ Var<T> anchor_features(const ParameterLookup<T>& params, const NetConfig& config
   const Var<T> r = autograd::constant(rel);
   const Var<T> weights =
       autograd::softmax(autograd::neg(autograd::reshape(autograd::norm(r, 1), {n, 1, m})), 2);
-  const Var<T> phi = point_fusion(params, config, r, autograd::index_select(colour, 0, repeat));
+  const Var<T> phi = point_fusion(
+      params, config, r, config.colour ? autograd::index_select(colour, 0, repeat) : colour);
   const Var<T> pooled = autograd::matmul(weights, autograd::reshape(phi, {n, m, -1}));
   return autograd::reshape(pooled, {n, -1});  // [N, 1, C] -> [N, C]
 }
@@ -60,7 +61,7 @@ SixPackNet<T>::SixPackNet(const NetConfig& config, uint64_t seed) : config_(conf
   core::check(config.num_keypoints > 0 && config.rgb_features > 0 && config.width_divisor > 0,
               "SixPackNet: num_keypoints, rgb_features and width_divisor must be positive");
   std::mt19937_64 rng(seed);
-  add_rgb_encoder(parameters_, config, rng);
+  if (config.colour) add_rgb_encoder(parameters_, config, rng);
   add_point_fusion(parameters_, config, rng);
   const int head_in = config.point_feature_size() + 3;
   add_linear(parameters_, "attention.fc1", head_in, config.width(kHeadWidth), rng);
@@ -80,7 +81,10 @@ typename SixPackNet<T>::Output SixPackNet<T>::forward(const core::PreparedFrame&
   check_frame(frame);
   const core::Tensor<T> anchors = frame.anchors.cast<T>();
   const int64_t n = anchors.size(0);
-  const Var<T> colour = rgb_point_features(params, config_, frame.rgb.cast<T>(), frame.pixel_index);
+  // Without a colour path the crop is never read (and the colour Var stays undefined).
+  const Var<T> colour =
+      config_.colour ? rgb_point_features(params, config_, frame.rgb.cast<T>(), frame.pixel_index)
+                     : Var<T>();
   const Var<T> psi = anchor_features(params, config_, frame.points.cast<T>(), anchors, colour);
   const Var<T> a = autograd::constant(anchors);
   const Var<T> head_in = autograd::concat<T>({psi, a}, 1);  // [N, C + 3]

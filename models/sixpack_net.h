@@ -2,6 +2,7 @@
 // The 6-PACK network: per-point colour+geometry features (rgb_encoder, point_fusion), pooled
 // into every anchor with weights softmax_j(-||x_j - a_i||); from [psi_i ; a_i] an attention head
 // gives a confidence per anchor (softmax over anchors) and a keypoint head K offsets from a_i.
+// Without NetConfig::colour the features are the points' alone (no RGB encoder, col1 = 0).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>

@@ -123,6 +123,21 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
   return state;
 }
 
+ModelFiles model_files(const std::string& path) {
+  core::check(fs::exists(path),
+              "{}: no such model (expected a run or model folder, or .safetensors)", path);
+  ModelFiles files{path, fs::path(path).parent_path().string()};
+  if (fs::is_directory(path)) {
+    files.run_dir = path;
+    const std::string best = path + "/best.safetensors", model = path + "/weights.safetensors";
+    files.weights = fs::exists(best) ? best : fs::exists(model) ? model : latest_checkpoint(path);
+  }
+  core::check(fs::exists(files.run_dir + "/config.yaml"),
+              "{}: no config.yaml beside the weights; it records the network's sizes",
+              files.run_dir);
+  return files;
+}
+
 std::map<std::string, std::string> load_weights(const std::string& path,
                                                 autograd::ParameterStore<float>& params) {
   const core::SafetensorsFile file = core::load_safetensors(path);

@@ -36,6 +36,15 @@ void save_diagnostic(const std::string& run_dir, const RunState& state,
 // The checkpoint `latest` points to; an Error naming the run if there is none.
 std::string latest_checkpoint(const std::string& run_dir);
 
+// A trained model's files, from a weights file or a folder: a run's best.safetensors, a model
+// folder's weights.safetensors (models/pretrained/*), else the run's latest checkpoint. Its
+// config.yaml (which records the network's sizes) must be in `run_dir`.
+struct ModelFiles {
+  std::string weights;
+  std::string run_dir;
+};
+ModelFiles model_files(const std::string& path);
+
 // Restores weights (every parameter must be present with its shape), hands the optimiser state to
 // `restore_optimizer`, and returns the run state. The config hash must match the checkpoint's:
 // resuming with another config is an error naming both hashes.

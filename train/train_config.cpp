@@ -53,6 +53,9 @@ core::ConfigSchema make_schema() {
   s.add_int("model.width_divisor", 1, 1, 64, "divides hidden widths (tests only)");
   s.add_double("model.colour_slope", 0, 0, 1,
                "negative slope of the colour path's activations (0: ReLU, whose layers can die)");
+  s.add_bool("model.colour", true,
+             "the colour path (RGB encoder, fusion col1); false: geometry only (see `sixpack "
+             "cut-colour`)");
   s.add_string("model.init", "", {},
                "weights (.safetensors) a new run starts from, e.g. to train a model longer "
                "(empty: random weights from seed)");
@@ -116,6 +119,7 @@ models::NetConfig net_config(const core::Config& c) {
   n.recentred_pooling = c.get_bool("model.recentred_pooling");
   n.width_divisor = static_cast<int>(c.get_int("model.width_divisor"));
   n.colour_slope = c.get_double("model.colour_slope");
+  n.colour = c.get_bool("model.colour");
   return n;
 }
 

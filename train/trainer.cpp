@@ -256,7 +256,8 @@ class PairSource {
   std::optional<data::DatasetReader> reader_;
 };
 
-// The fixed validation set: pairs of the held-out val instances, from their own seed stream.
+}  // namespace
+
 std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
   const int64_t count = c.get_int("schedule.val_pairs");
   const int64_t val_seed = c.get_int("schedule.val_seed");
@@ -267,8 +268,6 @@ std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
   while (auto pair = queue.next()) pairs.push_back(std::move(*pair));
   return pairs;
 }
-
-}  // namespace
 
 core::Config load_run_config(const std::string& run_dir) {
   return core::Config::load(train_schema(), run_dir + "/config.yaml");

@@ -9,8 +9,10 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/config.h"
+#include "core/frame.h"
 
 namespace sixpack::train {
 
@@ -34,6 +36,10 @@ struct TrainOptions {
 };
 
 TrainResult train(const core::Config& config, const TrainOptions& options);
+
+// The fixed validation set: schedule.val_pairs pairs of the held-out val instances, from their own
+// seed stream (schedule.val_seed).
+std::vector<core::TrainingPair> validation_pairs(const core::Config& config);
 
 // Loads a trained model's config from its run directory (config.yaml there).
 core::Config load_run_config(const std::string& run_dir);

@@ -36,11 +36,11 @@ const Scene& scene() {
 }
 
 // Arg: the threads the network's products are split over (autograd::set_product_threads).
-void BM_SixPackTrack(benchmark::State& state) {
+void time_tracking(benchmark::State& state, const models::NetConfig& config) {
   core::tune_allocator();
   autograd::set_product_threads(static_cast<int>(state.range(0)));
   const Scene& s = scene();
-  const models::SixPackNet<float> net(models::NetConfig{}, 1);
+  const models::SixPackNet<float> net(config, 1);
   // Random keypoints would walk the cube off the object and later frames would skip the network
   // as lost, so each timed frame follows an untimed start at the true pose (one refinement
   // round: the pose stays there), and a lost frame is an error.
@@ -59,7 +59,20 @@ void BM_SixPackTrack(benchmark::State& state) {
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_SixPackTrack(benchmark::State& state) { time_tracking(state, models::NetConfig{}); }
 BENCHMARK(BM_SixPackTrack)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A model cut by `sixpack cut-colour`: no RGB encoder.
+void BM_SixPackTrackWithoutColour(benchmark::State& state) {
+  models::NetConfig config;
+  config.colour = false;
+  time_tracking(state, config);
+}
+BENCHMARK(BM_SixPackTrackWithoutColour)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_PrepareFrame(benchmark::State& state) {
   const Scene& s = scene();

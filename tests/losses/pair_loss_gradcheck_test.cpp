@@ -43,7 +43,7 @@ TEST(PairLossGradcheck, TotalOverPredictions) {
 }
 
 // The whole model and the total loss on a tiny network, over every parameter.
-void check_whole_model(bool symmetric, bool recentred) {
+void check_whole_model(bool symmetric, bool recentred, bool colour = true) {
   const core::TrainingPair pair = testing::make_synthetic_pair({.symmetric = symmetric});
   models::NetConfig config;
   config.crop_size = 8;
@@ -51,6 +51,7 @@ void check_whole_model(bool symmetric, bool recentred) {
   config.num_keypoints = 4;
   config.width_divisor = 16;
   config.recentred_pooling = recentred;
+  config.colour = colour;
   const models::SixPackNet<double> net(config, 5);
   const std::vector<std::string>& names = net.parameters().names();
   std::vector<core::Tensor<double>> inputs;
@@ -71,16 +72,16 @@ void check_whole_model(bool symmetric, bool recentred) {
   };
   EXPECT_GRADCHECK(f, inputs);
   // The check means something only if no layer is dead: every tensor gets a gradient above the
-  // check's atol, so a wrong one would be told from a right one. The one exception is exact:
-  // the attention's output bias shifts every anchor's logit alike, which the softmax over
-  // anchors ignores.
+  // check's atol, so a wrong one would be told from a right one. The exceptions are exact: the
+  // attention's output bias shifts every anchor's logit alike, which the softmax over anchors
+  // ignores, and without colour col2's weight multiplies col1 = 0.
   std::vector<Var<double>> leaves;
   leaves.reserve(inputs.size());
   for (const auto& x : inputs) leaves.push_back(autograd::parameter(x));
   autograd::backward(f(leaves));
   for (size_t i = 0; i < names.size(); ++i) {
     const double largest = leaves[i].grad().array().abs().maxCoeff();
-    if (names[i] == "attention.fc2.bias") {
+    if (names[i] == "attention.fc2.bias" || (!colour && names[i] == "fusion.col2.weight")) {
       EXPECT_LT(largest, 1e-12);
     } else {
       EXPECT_GT(largest, autograd::GradcheckOptions{}.atol) << names[i];
@@ -91,6 +92,7 @@ void check_whole_model(bool symmetric, bool recentred) {
 TEST(PairLossGradcheck, WholeModel) { check_whole_model(false, false); }
 TEST(PairLossGradcheck, WholeModelSymmetric) { check_whole_model(true, false); }
 TEST(PairLossGradcheck, WholeModelRecentred) { check_whole_model(false, true); }
+TEST(PairLossGradcheck, WholeModelWithoutColour) { check_whole_model(false, false, false); }
 
 }  // namespace
 }  // namespace sixpack::losses

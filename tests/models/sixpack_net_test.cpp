@@ -161,6 +161,36 @@ TEST(SixPackNet, ColourSlopeKeepsADeadColourLayerAlive) {
   }
 }
 
+// Without the colour path the network has no RGB encoder and no col1 and never reads the crop; with
+// the other parameters of a full network whose col1 is dead (every unit negative for every
+// input), it gives that network's output to the last bit.
+TEST(SixPackNet, ColourFreeNetworkIsTheFullOneWithADeadColourLayer) {
+  for (bool recentred : {false, true}) {
+    NetConfig config = small_config();
+    config.recentred_pooling = recentred;
+    SixPackNet<double> full(config, 5);
+    autograd::Var<double> bias = full.parameters().get("fusion.col1.bias");
+    bias.mutable_value().fill(-1e3);
+    config.colour = false;
+    SixPackNet<double> cut(config, 5);
+    std::vector<std::string> kept;
+    for (const std::string& name : full.parameters().names()) {
+      if (name.rfind("rgb.", 0) != 0 && name.rfind("fusion.col1.", 0) != 0) kept.push_back(name);
+    }
+    EXPECT_EQ(cut.parameters().names(), kept);
+    cut.parameters().assign(full.parameters().values(), "full");
+
+    autograd::NoGradGuard guard;
+    const core::PreparedFrame frame = small_frame();
+    core::PreparedFrame no_image = frame;
+    no_image.rgb = core::Tensor<float>();
+    const auto a = full.forward(frame), b = cut.forward(no_image);
+    EXPECT_EQ(max_difference(a.keypoints.value(), b.keypoints.value()), 0.0);
+    EXPECT_EQ(max_difference(a.confidence.value(), b.confidence.value()), 0.0);
+    EXPECT_THROW(full.forward(no_image), core::Error);
+  }
+}
+
 TEST(SixPackNet, FloatAgreesWithDouble) {
   const SixPackNet<float> f(small_config(), 8);
   const SixPackNet<double> d(small_config(), 8);
