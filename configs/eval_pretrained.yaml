@@ -8,16 +8,16 @@ sequences:
   scenes: 6
   frames: 300
 models:
-  bottle: models/pretrained/bottle/weights.safetensors
+  bottle: models/pretrained/bottle_cut/weights.safetensors
   bowl: models/pretrained/bowl/weights.safetensors
   camera: models/pretrained/camera/weights.safetensors
-  can: models/pretrained/can/weights.safetensors
-  laptop: models/pretrained/laptop/weights.safetensors
-  mug: models/pretrained/mug/weights.safetensors
+  can: models/pretrained/can_cut/weights.safetensors
+  laptop: models/pretrained/laptop_cut/weights.safetensors
+  mug: models/pretrained/mug_cut/weights.safetensors
 no_anchor:
-  bottle: models/pretrained/bottle_noanchor/weights.safetensors
+  bottle: models/pretrained/bottle_noanchor_cut/weights.safetensors
   bowl: models/pretrained/bowl_noanchor/weights.safetensors
-  camera: models/pretrained/camera_noanchor/weights.safetensors
+  camera: models/pretrained/camera_noanchor_cut/weights.safetensors
   can: models/pretrained/can_noanchor/weights.safetensors
   laptop: models/pretrained/laptop_noanchor/weights.safetensors
   mug: models/pretrained/mug_noanchor/weights.safetensors

@@ -14,12 +14,12 @@ sequences:
   instances:
     val: 10
 models:
-  bottle: models/pretrained/bottle/weights.safetensors
+  bottle: models/pretrained/bottle_cut/weights.safetensors
   bowl: models/pretrained/bowl/weights.safetensors
   camera: models/pretrained/camera/weights.safetensors
-  can: models/pretrained/can/weights.safetensors
-  laptop: models/pretrained/laptop/weights.safetensors
-  mug: models/pretrained/mug/weights.safetensors
+  can: models/pretrained/can_cut/weights.safetensors
+  laptop: models/pretrained/laptop_cut/weights.safetensors
+  mug: models/pretrained/mug_cut/weights.safetensors
 methods:
   icp: false
   no_anchor: false

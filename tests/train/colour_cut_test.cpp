@@ -30,7 +30,7 @@ class ColourCutTest : public testing::TempDirTest {
       autograd::Var<float> bias = net.parameters().get("fusion.col1.bias");
       bias.mutable_value().fill(-1e3F);
     }
-    const std::string folder = path(name);
+    std::string folder = path(name);
     fs::create_directories(folder);
     save_weights(folder + "/weights.safetensors", RunState{.step = 20, .best_validation = 0.5},
                  net.parameters(), config);
