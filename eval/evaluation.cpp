@@ -1,5 +1,6 @@
 #include "eval/evaluation.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -7,7 +8,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
-#include <set>
 #include <thread>
 
 #include "autograd/product_threads.h"
@@ -268,19 +268,22 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
 // Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
 // one track at a time from its GT pose, the products split over `threads` threads. Only init and
 // track are timed, as in the main runs.
-MethodResult time_alone(const data::SequenceReader& reader,
-                        const std::map<std::string, LoadedModel>& ours, const core::Config& c,
-                        int frames, int threads) {
+// One MethodResult per category timed (name: the category).
+std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
+                                     const std::map<std::string, LoadedModel>& ours,
+                                     const core::Config& c, int frames, int threads) {
   const autograd::ProductThreadsScope scope(threads);
-  MethodResult m;
+  std::vector<MethodResult> timed;
   const int n = std::min(frames, reader.size());
-  std::set<std::string> timed;
   for (size_t i = 0; i < reader.instances().size(); ++i) {
     const auto& category = data::category_by_id(reader.instances()[i].category_id);
-    if (!ours.count(category.name) || !timed.insert(category.name).second) continue;
+    const auto seen = [&](const MethodResult& m) { return m.name == category.name; };
+    if (!ours.count(category.name) || std::any_of(timed.begin(), timed.end(), seen)) continue;
     SixPackMethod method(ours.at(category.name), reader.intrinsics(),
                          with_category(tracker_options(c), c, category),
                          static_cast<uint64_t>(c.get_int("seed")));
+    MethodResult& m = timed.emplace_back();
+    m.name = category.name;
     for (int f = 0; f < n; ++f) {
       const data::SequenceFrame frame = reader.frame(f);
       const auto& gt = frame.instances[i];
@@ -294,7 +297,7 @@ MethodResult time_alone(const data::SequenceReader& reader,
       ++m.frames;
     }
   }
-  return m;
+  return timed;
 }
 
 }  // namespace
@@ -447,7 +450,11 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
   const auto solo_frames = static_cast<int>(c.get_int("report.solo_frames"));
   if (c.get_bool("methods.ours") && solo_frames > 0 && !readers.empty()) {
     results.solo_threads = static_cast<int>(c.get_int("report.solo_threads"));
-    results.solo = time_alone(readers[0], ours, c, solo_frames, results.solo_threads);
+    results.solo_categories = time_alone(readers[0], ours, c, solo_frames, results.solo_threads);
+    for (const MethodResult& m : results.solo_categories) {
+      results.solo.frames += m.frames;
+      results.solo.seconds += m.seconds;
+    }
   }
   results.sequences = static_cast<int>(readers.size());
   results.drop_fraction = c.get_double("robustness.drop_fraction");

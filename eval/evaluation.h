@@ -47,6 +47,7 @@ struct EvalResults {
   // "ours" timed as the speed target asks: one object at a time with nothing else running, the
   // network's products split over `solo_threads` threads (report.solo_frames; frames 0: not run).
   MethodResult solo;
+  std::vector<MethodResult> solo_categories;  // the same per category (name: the category)
   int solo_threads = 0;
   std::vector<std::string> notes;  // what was skipped and why
   std::string tracker;             // the options "ours" ran with (eval::describe)

@@ -312,11 +312,15 @@ std::string robustness_section(const EvalResults& r) {
 // The speed target's setting, unlike the table's tracks, which share the cores with each other.
 std::string solo_speed_line(const EvalResults& r) {
   if (r.solo.frames == 0) return "";
+  std::vector<std::string> categories;
+  for (const MethodResult& m : r.solo_categories) {
+    categories.push_back(fmt::format("{} {:.1f}", m.name, m.frames_per_second()));
+  }
   return fmt::format(
       "\nOurs alone, one object at a time with nothing else tracking and the network's products "
       "split over {} thread(s) (`sixpack track`'s default is 2): {:.1f} frames/s over {} frames "
-      "(the first frames of each category's first track in the first scene).\n",
-      r.solo_threads, r.solo.frames_per_second(), r.solo.frames);
+      "(the first frames of each category's first track in the first scene); by category: {}.\n",
+      r.solo_threads, r.solo.frames_per_second(), r.solo.frames, fmt::join(categories, ", "));
 }
 
 }  // namespace
@@ -367,6 +371,11 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
                         {"frames", r.solo.frames},
                         {"seconds", r.solo.seconds},
                         {"frames_per_second", r.solo.frames_per_second()}};
+    for (const MethodResult& m : r.solo_categories) {
+      j["speed_alone"]["categories"][m.name] = {{"frames", m.frames},
+                                                {"seconds", m.seconds},
+                                                {"frames_per_second", m.frames_per_second()}};
+    }
   }
   for (const auto& s : r.samples)
     j["samples"].push_back({{"category", s.category}, {"path", s.path}});

@@ -4,6 +4,7 @@
 
 #include "autograd/ops.h"
 #include "autograd/optimizers.h"
+#include "autograd/product_threads.h"
 #include "core/allocator.h"
 #include "losses/pair_loss.h"
 #include "models/point_fusion.h"
@@ -60,9 +61,11 @@ BENCHMARK(BM_TrainingPair)
     ->Iterations(2)
     ->Unit(benchmark::kMillisecond);
 
-// Parts of the forward (range 0) and of forward + backward (range 1).
+// Parts of the forward (range 0 = 0) and of forward + backward (range 0 = 1), with the products
+// on range 1 threads (autograd::set_product_threads).
 template <typename F>
 void run_part(benchmark::State& state, F&& part) {
+  const autograd::ProductThreadsScope threads(static_cast<int>(state.range(1)));
   for (auto _ : state) {
     const Var<float> out = part();
     if (state.range(0) != 0) {
@@ -80,7 +83,10 @@ void BM_RgbEncoder(benchmark::State& state) {
   run_part(state,
            [&] { return rgb_point_features(lookup(net), net.config(), rgb, frame.pixel_index); });
 }
-BENCHMARK(BM_RgbEncoder)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RgbEncoder)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_PointFusion(benchmark::State& state) {
   const SixPackNet<float> net(config(false), 1);
@@ -89,7 +95,10 @@ void BM_PointFusion(benchmark::State& state) {
   const Var<float> colour = autograd::parameter(core::Tensor<float>({500, 32}, 0.1f));
   run_part(state, [&] { return point_fusion(lookup(net), net.config(), points, colour); });
 }
-BENCHMARK(BM_PointFusion)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PointFusion)
+    ->ArgsProduct({{0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace sixpack::models

@@ -89,6 +89,10 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   // thread gets back afterwards.
   EXPECT_EQ(r.solo.frames, 4);
   EXPECT_GT(r.solo.seconds, 0);
+  ASSERT_EQ(r.solo_categories.size(), 1u);
+  EXPECT_EQ(r.solo_categories[0].name, "mug");
+  EXPECT_EQ(r.solo_categories[0].frames, 4);
+  EXPECT_EQ(r.solo_categories[0].seconds, r.solo.seconds);
   EXPECT_EQ(r.solo_threads, 2);
   EXPECT_EQ(autograd::product_threads(), 1);
 }

@@ -144,8 +144,11 @@ TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
   write_report(r, dir.string(), "test");
   EXPECT_EQ(core::read_text(path("report.md")).find("Ours alone"), std::string::npos);
   EXPECT_FALSE(nlohmann::json::parse(core::read_text(path("report.json"))).contains("speed_alone"));
-  r.solo.frames = 300;  // 300 frames in 2.5 s: 120 frames/s
-  r.solo.seconds = 2.5;
+  r.solo.frames = 300;   // 300 frames in 2.5 s: 120 frames/s, of which the mug's
+  r.solo.seconds = 2.5;  // 200 in 1.25 s (160 frames/s) and the can's 100 in 1.25 s (80)
+  r.solo_categories.resize(2);
+  r.solo_categories[0] = {.name = "mug", .frames = 200, .seconds = 1.25};
+  r.solo_categories[1] = {.name = "can", .frames = 100, .seconds = 1.25};
   r.solo_threads = 2;
   write_report(r, dir.string(), "test");
   const std::string md = core::read_text(path("report.md"));
@@ -153,9 +156,13 @@ TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
                     "300 frames"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find("by category: mug 160.0, can 80.0."), std::string::npos) << md;
   const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
   EXPECT_EQ(json.at("speed_alone").at("frames"), 300);
   EXPECT_DOUBLE_EQ(json.at("speed_alone").at("frames_per_second").get<double>(), 120.0);
+  const auto& can = json.at("speed_alone").at("categories").at("can");
+  EXPECT_EQ(can.at("frames"), 100);
+  EXPECT_DOUBLE_EQ(can.at("frames_per_second").get<double>(), 80.0);
 }
 
 }  // namespace
