@@ -268,10 +268,32 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
 // Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
 // one track at a time from its GT pose, the products split over `threads` threads. Only init and
 // track are timed, as in the main runs.
-// One MethodResult per category timed (name: the category).
+// The time inside init/track of the first `frames` frames of instance `i`, tracked alone from its
+// GT pose.
+MethodResult time_track(const data::SequenceReader& reader, size_t i, const LoadedModel& model,
+                        const TrackerOptions& options, uint64_t seed, int frames) {
+  SixPackMethod method(model, reader.intrinsics(), options, seed);
+  MethodResult m;
+  for (int f = 0; f < frames; ++f) {
+    const data::SequenceFrame frame = reader.frame(f);
+    const auto& gt = frame.instances[i];
+    const auto start = Clock::now();
+    if (f == 0) {
+      method.init(frame, gt.pose, gt.extents);
+    } else {
+      method.track(frame);
+    }
+    m.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    ++m.frames;
+  }
+  return m;
+}
+
+// One MethodResult per category timed (name: the category): the median of `repeats` runs over its
+// first track, since other load on the host varies from second to second.
 std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
                                      const std::map<std::string, LoadedModel>& ours,
-                                     const core::Config& c, int frames, int threads) {
+                                     const core::Config& c, int frames, int threads, int repeats) {
   const autograd::ProductThreadsScope scope(threads);
   std::vector<MethodResult> timed;
   const int n = std::min(frames, reader.size());
@@ -279,23 +301,18 @@ std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
     const auto& category = data::category_by_id(reader.instances()[i].category_id);
     const auto seen = [&](const MethodResult& m) { return m.name == category.name; };
     if (!ours.count(category.name) || std::any_of(timed.begin(), timed.end(), seen)) continue;
-    SixPackMethod method(ours.at(category.name), reader.intrinsics(),
-                         with_category(tracker_options(c), c, category),
-                         static_cast<uint64_t>(c.get_int("seed")));
-    MethodResult& m = timed.emplace_back();
-    m.name = category.name;
-    for (int f = 0; f < n; ++f) {
-      const data::SequenceFrame frame = reader.frame(f);
-      const auto& gt = frame.instances[i];
-      const auto start = Clock::now();
-      if (f == 0) {
-        method.init(frame, gt.pose, gt.extents);
-      } else {
-        method.track(frame);
-      }
-      m.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-      ++m.frames;
+    const TrackerOptions options = with_category(tracker_options(c), c, category);
+    std::vector<MethodResult> runs;
+    for (int r = 0; r < repeats; ++r) {
+      runs.push_back(time_track(reader, i, ours.at(category.name), options,
+                                static_cast<uint64_t>(c.get_int("seed")), n));
     }
+    const auto median = runs.begin() + repeats / 2;
+    std::nth_element(
+        runs.begin(), median, runs.end(),
+        [](const MethodResult& a, const MethodResult& b) { return a.seconds < b.seconds; });
+    timed.push_back(std::move(*median));
+    timed.back().name = category.name;
   }
   return timed;
 }
@@ -450,7 +467,9 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
   const auto solo_frames = static_cast<int>(c.get_int("report.solo_frames"));
   if (c.get_bool("methods.ours") && solo_frames > 0 && !readers.empty()) {
     results.solo_threads = static_cast<int>(c.get_int("report.solo_threads"));
-    results.solo_categories = time_alone(readers[0], ours, c, solo_frames, results.solo_threads);
+    results.solo_repeats = static_cast<int>(c.get_int("report.solo_repeats"));
+    results.solo_categories =
+        time_alone(readers[0], ours, c, solo_frames, results.solo_threads, results.solo_repeats);
     for (const MethodResult& m : results.solo_categories) {
       results.solo.frames += m.frames;
       results.solo.seconds += m.seconds;

@@ -46,9 +46,11 @@ struct EvalResults {
   std::vector<SampleImage> samples;
   // "ours" timed as the speed target asks: one object at a time with nothing else running, the
   // network's products split over `solo_threads` threads (report.solo_frames; frames 0: not run).
+  // Per category the median of `solo_repeats` runs; `solo` sums the categories' medians.
   MethodResult solo;
-  std::vector<MethodResult> solo_categories;  // the same per category (name: the category)
+  std::vector<MethodResult> solo_categories;  // name: the category
   int solo_threads = 0;
+  int solo_repeats = 0;
   std::vector<std::string> notes;  // what was skipped and why
   std::string tracker;             // the options "ours" ran with (eval::describe)
   int sequences = 0;

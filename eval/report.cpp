@@ -319,8 +319,10 @@ std::string solo_speed_line(const EvalResults& r) {
   return fmt::format(
       "\nOurs alone, one object at a time with nothing else tracking and the network's products "
       "split over {} thread(s) (`sixpack track`'s default is 2): {:.1f} frames/s over {} frames "
-      "(the first frames of each category's first track in the first scene); by category: {}.\n",
-      r.solo_threads, r.solo.frames_per_second(), r.solo.frames, fmt::join(categories, ", "));
+      "(the first frames of each category's first track in the first scene, each category's "
+      "median of {} runs); by category: {}.\n",
+      r.solo_threads, r.solo.frames_per_second(), r.solo.frames, r.solo_repeats,
+      fmt::join(categories, ", "));
 }
 
 }  // namespace
@@ -368,6 +370,7 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   if (!intervals.is_null()) j["intervals"] = std::move(intervals);
   if (r.solo.frames > 0) {
     j["speed_alone"] = {{"threads", r.solo_threads},
+                        {"repeats", r.solo_repeats},
                         {"frames", r.solo.frames},
                         {"seconds", r.solo.seconds},
                         {"frames_per_second", r.solo.frames_per_second()}};

@@ -85,8 +85,8 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   EXPECT_EQ(r.intervals.resamples, 500);  // the report's bootstrap follows the config
   EXPECT_EQ(r.intervals.level, 0.9);
   EXPECT_EQ(r.intervals.seed, 1u);
-  // Timed alone: the first 4 frames of the one mug, on two product threads, which the calling
-  // thread gets back afterwards.
+  // Timed alone: the first 4 frames of the one mug, the median of three runs, on two product
+  // threads, which the calling thread gets back afterwards.
   EXPECT_EQ(r.solo.frames, 4);
   EXPECT_GT(r.solo.seconds, 0);
   ASSERT_EQ(r.solo_categories.size(), 1u);
@@ -94,6 +94,7 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   EXPECT_EQ(r.solo_categories[0].frames, 4);
   EXPECT_EQ(r.solo_categories[0].seconds, r.solo.seconds);
   EXPECT_EQ(r.solo_threads, 2);
+  EXPECT_EQ(r.solo_repeats, 3);
   EXPECT_EQ(autograd::product_threads(), 1);
 }
 

@@ -150,13 +150,15 @@ TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
   r.solo_categories[0] = {.name = "mug", .frames = 200, .seconds = 1.25};
   r.solo_categories[1] = {.name = "can", .frames = 100, .seconds = 1.25};
   r.solo_threads = 2;
+  r.solo_repeats = 3;
   write_report(r, dir.string(), "test");
   const std::string md = core::read_text(path("report.md"));
   EXPECT_NE(md.find("split over 2 thread(s) (`sixpack track`'s default is 2): 120.0 frames/s over "
                     "300 frames"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("by category: mug 160.0, can 80.0."), std::string::npos) << md;
+  EXPECT_NE(md.find("median of 3 runs); by category: mug 160.0, can 80.0."), std::string::npos)
+      << md;
   const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
   EXPECT_EQ(json.at("speed_alone").at("frames"), 300);
   EXPECT_DOUBLE_EQ(json.at("speed_alone").at("frames_per_second").get<double>(), 120.0);
