@@ -265,11 +265,8 @@ std::vector<std::string> ensure_sequences(const core::Config& c, const ProgressF
   return data::list_sequences(root);
 }
 
-// Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
-// one track at a time from its GT pose, the products split over `threads` threads. Only init and
-// track are timed, as in the main runs.
-// The time inside init/track of the first `frames` frames of instance `i`, tracked alone from its
-// GT pose.
+// The time inside init and track (as in the main runs) of the first `frames` frames of instance
+// `i`, tracked alone from its GT pose.
 MethodResult time_track(const data::SequenceReader& reader, size_t i, const LoadedModel& model,
                         const TrackerOptions& options, uint64_t seed, int frames) {
   SixPackMethod method(model, reader.intrinsics(), options, seed);
@@ -289,8 +286,10 @@ MethodResult time_track(const data::SequenceReader& reader, size_t i, const Load
   return m;
 }
 
-// One MethodResult per category timed (name: the category): the median of `repeats` runs over its
-// first track, since other load on the host varies from second to second.
+// Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
+// one track at a time, the products split over `threads` threads. One MethodResult per category
+// (name: the category), the median of `repeats` runs, since the host's other load varies from
+// second to second.
 std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
                                      const std::map<std::string, LoadedModel>& ours,
                                      const core::Config& c, int frames, int threads, int repeats) {

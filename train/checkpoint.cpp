@@ -43,11 +43,11 @@ std::vector<std::pair<int64_t, fs::path>> step_checkpoints(const std::string& ru
   return found;
 }
 
-const std::string& metadata(const core::SafetensorsFile& file, const std::string& key,
-                            const std::string& path) {
-  const auto it = file.metadata.find(key);
-  core::check(it != file.metadata.end(), "{}: not a sixpack checkpoint (no '{}' in __metadata__)",
-              path, key);
+const std::string& metadata(const std::map<std::string, std::string>& metadata,
+                            const std::string& key, const std::string& path) {
+  const auto it = metadata.find(key);
+  core::check(it != metadata.end(), "{}: not a sixpack checkpoint (no '{}' in __metadata__)", path,
+              key);
   return it->second;
 }
 
@@ -101,7 +101,7 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
                          autograd::ParameterStore<float>& params,
                          const std::function<void(const OptimizerState&)>& restore_optimizer) {
   const core::SafetensorsFile file = core::load_safetensors(path);
-  const std::string& hash = metadata(file, "config_hash", path);
+  const std::string& hash = metadata(file.metadata, "config_hash", path);
   core::check(hash == config.hash(),
               "{}: the checkpoint was trained with config {} but this config is {}; resume with "
               "the run's own config.yaml",
@@ -113,13 +113,18 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
     if (name.rfind(prefix, 0) == 0) optimizer[name.substr(prefix.size())] = value;
   }
   restore_optimizer(optimizer);
-  RunState state;
-  state.step = std::stoll(metadata(file, "step", path));
-  state.best_validation = std::stod(metadata(file, "best_validation", path));
+  const RunState state = run_state(file.metadata, path);
   const auto cursor = file.i64.find("data.cursor");
   core::check(cursor != file.i64.end() && cursor->second.size() == 1 &&
                   cursor->second[0] == state.step * config.get_int("optim.accumulate"),
               "{}: data cursor missing or inconsistent with step {}", path, state.step);
+  return state;
+}
+
+RunState run_state(const std::map<std::string, std::string>& metadata_of, const std::string& path) {
+  RunState state;
+  state.step = std::stoll(metadata(metadata_of, "step", path));
+  state.best_validation = std::stod(metadata(metadata_of, "best_validation", path));
   return state;
 }
 
@@ -141,7 +146,7 @@ ModelFiles model_files(const std::string& path) {
 std::map<std::string, std::string> load_weights(const std::string& path,
                                                 autograd::ParameterStore<float>& params) {
   const core::SafetensorsFile file = core::load_safetensors(path);
-  metadata(file, "format", path);
+  metadata(file.metadata, "format", path);
   assign_weights(file, path, params);
   return file.metadata;
 }

@@ -52,6 +52,10 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
                          autograd::ParameterStore<float>& params,
                          const std::function<void(const OptimizerState&)>& restore_optimizer);
 
+// The step and best validation score in a checkpoint's metadata (e.g. load_weights'); an Error
+// naming `path` if either is missing.
+RunState run_state(const std::map<std::string, std::string>& metadata, const std::string& path);
+
 // Weights only (any checkpoint or weights file), e.g. for tracking. Returns the metadata.
 std::map<std::string, std::string> load_weights(const std::string& path,
                                                 autograd::ParameterStore<float>& params);

@@ -57,9 +57,7 @@ ColourCut cut_colour(const std::string& model, const std::string& out_dir, int64
               "uses colour; not cut",
               files.weights, differing, result.frames);
 
-  RunState state;
-  state.step = std::stoll(metadata.at("step"));
-  state.best_validation = std::stod(metadata.at("best_validation"));
+  const RunState state = run_state(metadata, files.weights);
   std::filesystem::create_directories(out_dir);
   save_weights(out_dir + "/weights.safetensors", state, cut.parameters(), cut_config);
   cut_config.save(out_dir + "/config.yaml");  // last: without it the folder is no model
