@@ -302,6 +302,7 @@ std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
     if (!ours.count(category.name) || std::any_of(timed.begin(), timed.end(), seen)) continue;
     const TrackerOptions options = with_category(tracker_options(c), c, category);
     std::vector<MethodResult> runs;
+    runs.reserve(static_cast<size_t>(repeats));
     for (int r = 0; r < repeats; ++r) {
       runs.push_back(time_track(reader, i, ours.at(category.name), options,
                                 static_cast<uint64_t>(c.get_int("seed")), n));
