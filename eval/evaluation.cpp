@@ -319,6 +319,15 @@ std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
 
 }  // namespace
 
+MethodResult EvalResults::solo() const {
+  MethodResult total;
+  for (const MethodResult& m : solo_categories) {
+    total.frames += m.frames;
+    total.seconds += m.seconds;
+  }
+  return total;
+}
+
 EvalResults evaluate(const core::Config& c, const std::string& out_dir,
                      const ProgressFn& progress) {
   EvalResults results;
@@ -470,10 +479,6 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     results.solo_repeats = static_cast<int>(c.get_int("report.solo_repeats"));
     results.solo_categories =
         time_alone(readers[0], ours, c, solo_frames, results.solo_threads, results.solo_repeats);
-    for (const MethodResult& m : results.solo_categories) {
-      results.solo.frames += m.frames;
-      results.solo.seconds += m.seconds;
-    }
   }
   results.sequences = static_cast<int>(readers.size());
   results.drop_fraction = c.get_double("robustness.drop_fraction");

@@ -46,9 +46,8 @@ struct EvalResults {
   std::vector<SampleImage> samples;
   // "ours" timed as the speed target asks: one object at a time with nothing else running, the
   // network's products split over `solo_threads` threads (report.solo_frames; frames 0: not run).
-  // Per category the median of `solo_repeats` runs; `solo` sums the categories' medians.
-  MethodResult solo;
-  std::vector<MethodResult> solo_categories;  // name: the category
+  // Per category the median of `solo_repeats` runs (name: the category); empty: not run.
+  std::vector<MethodResult> solo_categories;
   int solo_threads = 0;
   int solo_repeats = 0;
   std::vector<std::string> notes;  // what was skipped and why
@@ -56,6 +55,9 @@ struct EvalResults {
   int sequences = 0;
   double drop_fraction = 0;
   BootstrapOptions intervals;  // resamples 0: the report gives no intervals
+
+  // The categories' timed-alone frames and seconds summed.
+  MethodResult solo() const;
 };
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;

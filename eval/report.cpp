@@ -311,7 +311,8 @@ std::string robustness_section(const EvalResults& r) {
 
 // The speed target's setting, unlike the table's tracks, which share the cores with each other.
 std::string solo_speed_line(const EvalResults& r) {
-  if (r.solo.frames == 0) return "";
+  const MethodResult solo = r.solo();
+  if (solo.frames == 0) return "";
   std::vector<std::string> categories;
   for (const MethodResult& m : r.solo_categories) {
     categories.push_back(fmt::format("{} {:.1f}", m.name, m.frames_per_second()));
@@ -321,7 +322,7 @@ std::string solo_speed_line(const EvalResults& r) {
       "split over {} thread(s) (`sixpack track`'s default is 2): {:.1f} frames/s over {} frames "
       "(the first frames of each category's first track in the first scene, each category's "
       "median of {} runs); by category: {}.\n",
-      r.solo_threads, r.solo.frames_per_second(), r.solo.frames, r.solo_repeats,
+      r.solo_threads, solo.frames_per_second(), solo.frames, r.solo_repeats,
       fmt::join(categories, ", "));
 }
 
@@ -368,12 +369,12 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
   for (const auto& m : r.dropped_frames)
     j["robustness"]["dropped_frames"].push_back(method_json(m));
   if (!intervals.is_null()) j["intervals"] = std::move(intervals);
-  if (r.solo.frames > 0) {
+  if (const MethodResult solo = r.solo(); solo.frames > 0) {
     j["speed_alone"] = {{"threads", r.solo_threads},
                         {"repeats", r.solo_repeats},
-                        {"frames", r.solo.frames},
-                        {"seconds", r.solo.seconds},
-                        {"frames_per_second", r.solo.frames_per_second()}};
+                        {"frames", solo.frames},
+                        {"seconds", solo.seconds},
+                        {"frames_per_second", solo.frames_per_second()}};
     for (const MethodResult& m : r.solo_categories) {
       j["speed_alone"]["categories"][m.name] = {{"frames", m.frames},
                                                 {"seconds", m.seconds},

@@ -50,8 +50,9 @@ ColourCut cut_colour(const std::string& model, const std::string& out_dir, int64
   const auto metadata = load_weights(files.weights, full.parameters());
   Net cut(net_config(cut_config), 0);
   cut.parameters().assign(full.parameters().values(), files.weights);  // all but the colour path
-  ColourCut result{files.weights, 2 * pairs, out_dir};
-  const int64_t differing = differing_frames(full, cut, validation_pairs(config));
+  const std::vector<core::TrainingPair> val = validation_pairs(config);
+  ColourCut result{files.weights, 2 * static_cast<int64_t>(val.size()), out_dir};
+  const int64_t differing = differing_frames(full, cut, val);
   core::check(differing == 0,
               "{}: the colour path changes the output on {} of {} validation frames, so the model "
               "uses colour; not cut",

@@ -87,12 +87,12 @@ TEST_F(EvaluationTest, EveryMethodScoresEveryFrame) {
   EXPECT_EQ(r.intervals.seed, 1u);
   // Timed alone: the first 4 frames of the one mug, the median of three runs, on two product
   // threads, which the calling thread gets back afterwards.
-  EXPECT_EQ(r.solo.frames, 4);
-  EXPECT_GT(r.solo.seconds, 0);
+  EXPECT_EQ(r.solo().frames, 4);
+  EXPECT_GT(r.solo().seconds, 0);
   ASSERT_EQ(r.solo_categories.size(), 1u);
   EXPECT_EQ(r.solo_categories[0].name, "mug");
   EXPECT_EQ(r.solo_categories[0].frames, 4);
-  EXPECT_EQ(r.solo_categories[0].seconds, r.solo.seconds);
+  EXPECT_EQ(r.solo_categories[0].seconds, r.solo().seconds);
   EXPECT_EQ(r.solo_threads, 2);
   EXPECT_EQ(r.solo_repeats, 3);
   EXPECT_EQ(autograd::product_threads(), 1);

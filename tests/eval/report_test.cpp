@@ -144,8 +144,8 @@ TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
   write_report(r, dir.string(), "test");
   EXPECT_EQ(core::read_text(path("report.md")).find("Ours alone"), std::string::npos);
   EXPECT_FALSE(nlohmann::json::parse(core::read_text(path("report.json"))).contains("speed_alone"));
-  r.solo.frames = 300;   // 300 frames in 2.5 s: 120 frames/s, of which the mug's
-  r.solo.seconds = 2.5;  // 200 in 1.25 s (160 frames/s) and the can's 100 in 1.25 s (80)
+  // 300 frames in 2.5 s: 120 frames/s, of which the mug's 200 in 1.25 s (160 frames/s) and the
+  // can's 100 in 1.25 s (80).
   r.solo_categories.resize(2);
   r.solo_categories[0] = {.name = "mug", .frames = 200, .seconds = 1.25};
   r.solo_categories[1] = {.name = "can", .frames = 100, .seconds = 1.25};
