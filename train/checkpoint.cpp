@@ -151,4 +151,8 @@ std::map<std::string, std::string> load_weights(const std::string& path,
   return file.metadata;
 }
 
+bool has_parameter(const std::string& path, const std::string& name) {
+  return core::load_safetensors(path).f32.contains(kModelPrefix + name);
+}
+
 }  // namespace sixpack::train

@@ -60,4 +60,7 @@ RunState run_state(const std::map<std::string, std::string>& metadata, const std
 std::map<std::string, std::string> load_weights(const std::string& path,
                                                 autograd::ParameterStore<float>& params);
 
+// Whether the weights file at `path` holds the model parameter `name` (e.g. "fusion.col1.weight").
+bool has_parameter(const std::string& path, const std::string& name);
+
 }  // namespace sixpack::train

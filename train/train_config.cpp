@@ -57,7 +57,8 @@ core::ConfigSchema make_schema() {
              "the colour path (RGB encoder, fusion col1); false: geometry only (see `sixpack "
              "cut-colour`)");
   s.add_string("model.init", "", {},
-               "weights (.safetensors) a new run starts from, e.g. to train a model longer "
+               "weights (.safetensors) a new run starts from, e.g. to train a model longer; a "
+               "model with colour may start a model.colour=false run, without its colour path "
                "(empty: random weights from seed)");
   // The released code weighs its anchor term by 4 but sums it over the N anchors in metres; the
   // paper's (1/N) mean in cube units is about N * scale / 4 ~ 12x smaller, so 50 restores the

@@ -169,6 +169,21 @@ void write_loss_plot(const std::string& run_dir) {
 }
 
 // Resume replays the log windows exactly only if a checkpoint never splits one.
+// model.init's weights into `net`. A colour-free run may start from a model with colour: the file
+// is checked against the network with colour, and its colour path (RGB encoder, col1) left out.
+void load_init(const core::Config& config, Net& net) {
+  const std::string path = config.get_string("model.init");
+  models::NetConfig with_colour = net_config(config);
+  if (with_colour.colour || !has_parameter(path, "fusion.col1.weight")) {
+    load_weights(path, net.parameters());
+    return;
+  }
+  with_colour.colour = true;
+  Net full(with_colour, 0);
+  load_weights(path, full.parameters());
+  net.parameters().assign(full.parameters().values(), path);  // all but the colour path
+}
+
 void validate_schedule(const core::Config& c) {
   const int64_t log_every = c.get_int("schedule.log_every");
   const int64_t ckpt_every = c.get_int("schedule.checkpoint_every");
@@ -300,7 +315,7 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
                             [&](const auto& s) { optimizer.load_state(s, names); });
     truncate_metrics(run_dir + "/metrics.jsonl", state.step);
   } else if (!config.get_string("model.init").empty()) {
-    load_weights(config.get_string("model.init"), net.parameters());  // fresh optimiser state
+    load_init(config, net);  // fresh optimiser state
   }
 
   const int64_t total_steps = config.get_int("schedule.steps");

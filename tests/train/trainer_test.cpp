@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "core/errors.h"
 #include "core/io.h"
@@ -42,6 +43,27 @@ std::vector<nlohmann::json> metrics(const std::string& run_dir) {
     lines.push_back(j);
   }
   return lines;
+}
+
+// Compares the model tensors of the weights file `given` with those of the run's latest
+// checkpoint: each one the run has must be equal. Returns {compared, absent from the run}.
+std::pair<int, int> compare_model_tensors(const std::string& given, const std::string& run_dir) {
+  const core::SafetensorsFile a = core::load_safetensors(given);
+  const core::SafetensorsFile b = core::load_safetensors(latest_checkpoint(run_dir));
+  int compared = 0, absent = 0;
+  for (const auto& [name, tensor] : a.f32) {
+    if (name.rfind("model.", 0) != 0) continue;
+    const auto other = b.f32.find(name);
+    if (other == b.f32.end()) {
+      ++absent;
+      continue;
+    }
+    EXPECT_TRUE(tensor.shape() == other->second.shape() &&
+                std::equal(tensor.data(), tensor.data() + tensor.numel(), other->second.data()))
+        << name;
+    ++compared;
+  }
+  return {compared, absent};
 }
 
 class TrainerTest : public testing::TempDirTest {
@@ -171,22 +193,35 @@ TEST_F(TrainerTest, InitStartsFromTheGivenWeights) {
   const std::string given = latest_checkpoint(root + "/first");
   train(smoke(root, "second", {"model.init=" + given, "optim.lr=0", "optim.schedule=constant"}),
         quiet);
-  const core::SafetensorsFile a = core::load_safetensors(given);
-  const core::SafetensorsFile b = core::load_safetensors(latest_checkpoint(root + "/second"));
-  int compared = 0;
-  for (const auto& [name, tensor] : a.f32) {
-    if (name.rfind("model.", 0) != 0) continue;
-    const auto& other = b.f32.at(name);
-    ASSERT_EQ(tensor.numel(), other.numel()) << name;
-    EXPECT_TRUE(std::equal(tensor.data(), tensor.data() + tensor.numel(), other.data())) << name;
-    ++compared;
-  }
+  const auto [compared, missing_in_run] = compare_model_tensors(given, root + "/second");
   EXPECT_GT(compared, 10);
+  EXPECT_EQ(missing_in_run, 0);
   // A missing file is an error naming it.
   const std::string missing = root + "/none.safetensors";
   const std::string message =
       testing::error_of([&] { train(smoke(root, "third", {"model.init=" + missing}), quiet); });
   EXPECT_NE(message.find(missing), std::string::npos) << message;
+}
+
+TEST_F(TrainerTest, ColourFreeRunStartsFromAColourModelWithoutItsColourPath) {
+  // A model.colour=false run may start from a model with colour: it keeps every other tensor as
+  // given (zero learning rate) and has none of the RGB encoder's or col1's.
+  TrainOptions quiet;
+  quiet.quiet = true;
+  train(smoke(root, "colour"), quiet);
+  const std::string given = latest_checkpoint(root + "/colour");
+  train(
+      smoke(root, "geometry",
+            {"model.init=" + given, "model.colour=false", "optim.lr=0", "optim.schedule=constant"}),
+      quiet);
+  const auto [compared, absent] = compare_model_tensors(given, root + "/geometry");
+  EXPECT_GT(compared, 10);
+  EXPECT_GT(absent, 2);  // rgb.* and fusion.col1.*
+  const core::SafetensorsFile run = core::load_safetensors(latest_checkpoint(root + "/geometry"));
+  for (const auto& [name, tensor] : run.f32) {
+    EXPECT_EQ(name.find("rgb."), std::string::npos) << name;
+    EXPECT_EQ(name.find("col1"), std::string::npos) << name;
+  }
 }
 
 TEST_F(TrainerTest, ValidationSeedFixesTheValidationPairsAcrossSeeds) {
