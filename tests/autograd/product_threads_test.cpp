@@ -64,10 +64,16 @@ TEST(ProductThreads, MatmulGivesTheSameBits) {
 }
 
 TEST(ProductThreads, Conv2dGivesTheSameBits) {
+  // Output channels no multiple of the split, and the RGB encoder's first and widest layers.
   for (const int stride : {1, 2}) {
-    expect_same_bits(
-        [stride](const std::vector<F>& in) { return conv2d(in[0], in[1], in[2], stride, 1); },
-        {{1, 32, 33, 31}, {45, 32, 3, 3}, {45}});
+    for (const std::vector<Shape>& shapes :
+         {std::vector<Shape>{{1, 32, 33, 31}, {45, 32, 3, 3}, {45}},
+          std::vector<Shape>{{1, 3, 64, 64}, {32, 3, 3, 3}, {32}},
+          std::vector<Shape>{{1, 64, 32, 32}, {64, 64, 3, 3}, {64}}}) {
+      expect_same_bits(
+          [stride](const std::vector<F>& in) { return conv2d(in[0], in[1], in[2], stride, 1); },
+          shapes);
+    }
   }
   // A 1x1 kernel: the image is its own column matrix.
   expect_same_bits([](const std::vector<F>& in) { return conv2d(in[0], in[1], in[2], 1, 0); },
