@@ -168,7 +168,6 @@ void write_loss_plot(const std::string& run_dir) {
   core::write_text_atomic(run_dir + "/loss.svg", core::line_plot_svg({train, val}, options));
 }
 
-// Resume replays the log windows exactly only if a checkpoint never splits one.
 // model.init's weights into `net`. A colour-free run may start from a model with colour: the file
 // is checked against the network with colour, and its colour path (RGB encoder, col1) left out.
 void load_init(const core::Config& config, Net& net) {
@@ -184,6 +183,7 @@ void load_init(const core::Config& config, Net& net) {
   net.parameters().assign(full.parameters().values(), path);  // all but the colour path
 }
 
+// Resume replays the log windows exactly only if a checkpoint never splits one.
 void validate_schedule(const core::Config& c) {
   const int64_t log_every = c.get_int("schedule.log_every");
   const int64_t ckpt_every = c.get_int("schedule.checkpoint_every");
