@@ -37,6 +37,8 @@ const Scene& scene() {
 
 // Arg: the threads the network's products are split over (autograd::set_product_threads).
 void time_tracking(benchmark::State& state, const models::NetConfig& config) {
+  data::FrameSettings frame_settings;
+  frame_settings.crop_size = config.crop_size;
   core::tune_allocator();
   autograd::set_product_threads(static_cast<int>(state.range(0)));
   const Scene& s = scene();
@@ -46,7 +48,7 @@ void time_tracking(benchmark::State& state, const models::NetConfig& config) {
   // round: the pose stays there), and a lost frame is an error.
   TrackerOptions options;
   options.init_rounds = 1;
-  KeypointTracker tracker(net, data::FrameSettings{}, core::Intrinsics{}, options, 1);
+  KeypointTracker tracker(net, frame_settings, core::Intrinsics{}, options, 1);
   for (auto _ : state) {
     state.PauseTiming();
     tracker.init(s.frame.rgb, s.frame.depth, s.pose, s.extents);
@@ -73,6 +75,14 @@ BENCHMARK(BM_SixPackTrackWithoutColour)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The published camera's and bowl's 48-pixel RGB crop (models/pretrained/*_crop48).
+void BM_SixPackTrackCrop48(benchmark::State& state) {
+  models::NetConfig config;
+  config.crop_size = 48;
+  time_tracking(state, config);
+}
+BENCHMARK(BM_SixPackTrackCrop48)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PrepareFrame(benchmark::State& state) {
   const Scene& s = scene();
