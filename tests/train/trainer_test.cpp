@@ -216,7 +216,14 @@ TEST_F(TrainerTest, ColourFreeRunStartsFromAColourModelWithoutItsColourPath) {
       quiet);
   const auto [compared, absent] = compare_model_tensors(given, root + "/geometry");
   EXPECT_GT(compared, 10);
-  EXPECT_GT(absent, 2);  // rgb.* and fusion.col1.*
+  const core::SafetensorsFile colour_model = core::load_safetensors(given);
+  const auto colour_tensors =
+      std::count_if(colour_model.f32.begin(), colour_model.f32.end(), [](const auto& entry) {
+        return entry.first.starts_with("model.rgb.") ||
+               entry.first.starts_with("model.fusion.col1.");
+      });
+  EXPECT_GT(colour_tensors, 2);
+  EXPECT_EQ(absent, colour_tensors);  // exactly the colour path is left out
   const core::SafetensorsFile run = core::load_safetensors(latest_checkpoint(root + "/geometry"));
   for (const auto& [name, tensor] : run.f32) {
     EXPECT_EQ(name.find("rgb."), std::string::npos) << name;
