@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench12"  # report directory name under run.root
-  root: "runs/s18"  # folder holding run directories
+  root: "runs/s21"  # folder holding run directories
 sequences:
   root: "datasets/sequences_12"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -17,16 +17,16 @@ sequences:
     test: 3  # test instances per category, cycled over the scenes
     val: 4  # val instances per category, cycled over the scenes
 models:
-  bottle: "models/pretrained/bottle/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  bowl: "models/pretrained/bowl/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  camera: "models/pretrained/camera/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  can: "models/pretrained/can/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  laptop: "models/pretrained/laptop/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  mug: "models/pretrained/mug/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  bottle: "models/pretrained/bottle_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  bowl: "models/pretrained/bowl_crop48/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  camera: "models/pretrained/camera_crop48/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  can: "models/pretrained/can_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  laptop: "models/pretrained/laptop_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  mug: "models/pretrained/mug_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
 no_anchor:
-  bottle: "models/pretrained/bottle_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  bottle: "models/pretrained/bottle_noanchor_cut/weights.safetensors"  # no-anchor ablation run dir or weights
   bowl: "models/pretrained/bowl_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
-  camera: "models/pretrained/camera_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  camera: "models/pretrained/camera_noanchor_cut/weights.safetensors"  # no-anchor ablation run dir or weights
   can: "models/pretrained/can_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
   laptop: "models/pretrained/laptop_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
   mug: "models/pretrained/mug_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
@@ -65,5 +65,8 @@ icp:
   points: 2000  # points cropped from the search cube
 report:
   sample_frames: 3  # frames drawn per category
+  solo_frames: 100  # speed alone: frames of each category's first track timed one object at a time (0: off)
+  solo_threads: 2  # speed alone: threads the network's products use
+  solo_repeats: 3  # speed alone: runs over each category's frames, of which the median counts (the host's other load varies)
   resamples: 2000  # bootstrap resamples of the tracks for confidence intervals (0: none)
   confidence: 0.95  # level of the confidence intervals
