@@ -84,7 +84,7 @@ core::ConfigSchema make_schema() {
   s.add_int("report.solo_threads", 2, 1, 2, "speed alone: threads the network's products use");
   s.add_int("report.solo_repeats", 3, 1, 99,
             "speed alone: runs over each category's frames, of which the median counts (the "
-            "host's other load varies)");
+            "host's other load varies; the runs go round the categories)");
   s.add_int("report.resamples", 2000, 0, 1000000,
             "bootstrap resamples of the tracks for confidence intervals (0: none)");
   s.add_double("report.confidence", 0.95, 0.5, 0.999, "level of the confidence intervals");

@@ -289,32 +289,42 @@ MethodResult time_track(const data::SequenceReader& reader, size_t i, const Load
 // Times "ours" alone: the first `frames` frames of each category's first instance in `reader`,
 // one track at a time, the products split over `threads` threads. One MethodResult per category
 // (name: the category), the median of `repeats` runs, since the host's other load varies from
-// second to second.
+// second to second. The repeats go round the categories (all of them once, then again), so a
+// slow minute of the host falls on one run of several categories, not on every run of one.
 std::vector<MethodResult> time_alone(const data::SequenceReader& reader,
                                      const std::map<std::string, LoadedModel>& ours,
                                      const core::Config& c, int frames, int threads, int repeats) {
   const autograd::ProductThreadsScope scope(threads);
-  std::vector<MethodResult> timed;
-  const int n = std::min(frames, reader.size());
+  struct Timed {
+    std::string category;
+    size_t instance;
+    TrackerOptions options;
+    std::vector<MethodResult> runs;
+  };
+  std::vector<Timed> timed;
   for (size_t i = 0; i < reader.instances().size(); ++i) {
     const auto& category = data::category_by_id(reader.instances()[i].category_id);
-    const auto seen = [&](const MethodResult& m) { return m.name == category.name; };
+    const auto seen = [&](const Timed& t) { return t.category == category.name; };
     if (!ours.count(category.name) || std::any_of(timed.begin(), timed.end(), seen)) continue;
-    const TrackerOptions options = with_category(tracker_options(c), c, category);
-    std::vector<MethodResult> runs;
-    runs.reserve(static_cast<size_t>(repeats));
-    for (int r = 0; r < repeats; ++r) {
-      runs.push_back(time_track(reader, i, ours.at(category.name), options,
-                                static_cast<uint64_t>(c.get_int("seed")), n));
-    }
-    const auto median = runs.begin() + repeats / 2;
-    std::nth_element(
-        runs.begin(), median, runs.end(),
-        [](const MethodResult& a, const MethodResult& b) { return a.seconds < b.seconds; });
-    timed.push_back(std::move(*median));
-    timed.back().name = category.name;
+    timed.push_back({category.name, i, with_category(tracker_options(c), c, category), {}});
   }
-  return timed;
+  const int n = std::min(frames, reader.size());
+  for (int r = 0; r < repeats; ++r) {
+    for (Timed& t : timed) {
+      t.runs.push_back(time_track(reader, t.instance, ours.at(t.category), t.options,
+                                  static_cast<uint64_t>(c.get_int("seed")), n));
+    }
+  }
+  std::vector<MethodResult> medians;
+  for (Timed& t : timed) {
+    const auto median = t.runs.begin() + repeats / 2;
+    std::nth_element(
+        t.runs.begin(), median, t.runs.end(),
+        [](const MethodResult& a, const MethodResult& b) { return a.seconds < b.seconds; });
+    medians.push_back(std::move(*median));
+    medians.back().name = t.category;
+  }
+  return medians;
 }
 
 }  // namespace

@@ -321,7 +321,7 @@ std::string solo_speed_line(const EvalResults& r) {
       "\nOurs alone, one object at a time with nothing else tracking and the network's products "
       "split over {} thread(s) (`sixpack track`'s default is 2): {:.1f} frames/s over {} frames "
       "(the first frames of each category's first track in the first scene, each category's "
-      "median of {} runs); by category: {}.\n",
+      "median of {} runs, the runs going round the categories); by category: {}.\n",
       r.solo_threads, solo.frames_per_second(), solo.frames, r.solo_repeats,
       fmt::join(categories, ", "));
 }
