@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -130,40 +131,96 @@ int run_render(const std::string& mesh_path, const std::string& pose_text,
   return 0;
 }
 
-int run_track(const std::string& weights, const std::string& sequence, int instance,
-              const std::string& init_pose, const std::string& out,
-              const eval::TrackerOptions& options) {
-  const eval::LoadedModel model = eval::load_model(weights);
-  const data::SequenceReader reader(sequence);
-  int index = -1;
-  for (size_t i = 0; i < reader.instances().size(); ++i) {
-    if (reader.instances()[i].instance_id == instance) index = static_cast<int>(i);
+// What `sixpack track` was asked: a NOCS-layout scene (meta files and GT poses) or a plain RGB-D
+// recording (colour and depth only), which needs the initial pose and the box given.
+struct TrackRequest {
+  std::string weights, sequence, init_pose, extents, out;
+  int instance = 0;  // 0: the first instance of the model's category (NOCS layout only)
+};
+
+Eigen::Vector3d parse_extents(const std::string& text) {
+  const std::string where = fmt::format("--extents \"{}\"", text);
+  const std::vector<double> v = core::parse_numbers(text, where);
+  core::check(v.size() == 3, "{}: the box needs 3 sides in metres (x y z), got {} numbers", where,
+              v.size());
+  Eigen::Vector3d e(v[0], v[1], v[2]);
+  core::check(e.allFinite() && e.minCoeff() > 0, "{}: the sides must be positive", where);
+  return e;
+}
+
+// The instance's start pose and box in a NOCS-layout scene: GT of frame 0 unless given.
+std::pair<core::Pose, Eigen::Vector3d> annotated_start(const data::SequenceReader& reader,
+                                                       const TrackRequest& request,
+                                                       const std::string& category) {
+  std::optional<size_t> index;
+  for (size_t i = 0; i < reader.instances().size() && !index; ++i) {
+    const auto& info = reader.instances()[i];
+    const bool wanted = request.instance == 0
+                            ? data::category_by_id(info.category_id).name == category
+                            : info.instance_id == request.instance;
+    if (wanted) index = i;
   }
-  core::check(index >= 0, "{}: no instance {} in the sequence's meta files", sequence, instance);
-  eval::TrackerOptions tracker_options = options;
-  tracker_options.symmetric =
-      data::category_by_id(reader.instances()[static_cast<size_t>(index)].category_id).symmetric;
-  eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), tracker_options,
-                                1);
-  const core::Pose start = init_pose.empty()
-                               ? reader.annotations(0)[static_cast<size_t>(index)].pose
-                               : core::parse_pose(init_pose, "--init-pose");
-  const Eigen::Vector3d extents = reader.annotations(0)[static_cast<size_t>(index)].extents;
+  core::check(index.has_value(), "{}: no instance {} in the sequence's meta files",
+              request.sequence,
+              request.instance == 0 ? "of the model's category " + category
+                                    : std::to_string(request.instance));
+  const auto& info = reader.instances()[*index];
+  const std::string& seen = data::category_by_id(info.category_id).name;
+  core::check(seen == category, "{}: instance {} is a {}; the model {} tracks the {} category",
+              request.sequence, info.instance_id, seen, request.weights, category);
+  const auto& gt = reader.annotations(0)[*index];
+  return {request.init_pose.empty() ? gt.pose : core::parse_pose(request.init_pose, "--init-pose"),
+          request.extents.empty() ? gt.extents : parse_extents(request.extents)};
+}
+
+// One pose line per frame of `reader` (a SequenceReader or an RgbdReader); the time inside the
+// tracker (reading excluded) goes to `seconds`.
+template <typename Reader>
+std::string track_poses(const Reader& reader, const eval::LoadedModel& model,
+                        const eval::TrackerOptions& options, const core::Pose& start,
+                        const Eigen::Vector3d& extents, double& seconds) {
+  eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), options, 1);
   std::string lines;
   ProgressBar bar("track");
   for (int f = 0; f < reader.size(); ++f) {
     const auto frame = reader.frame(f);
+    const auto begin = std::chrono::steady_clock::now();
     const auto r = f == 0 ? tracker.init(frame.rgb, frame.depth, start, extents)
                           : tracker.track(frame.rgb, frame.depth);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     lines += core::format_pose(r.pose) + (r.lost ? "  # lost\n" : "\n");
     bar(f + 1, reader.size());
   }
-  if (out.empty()) {
+  return lines;
+}
+
+int run_track(const TrackRequest& request, eval::TrackerOptions options) {
+  const eval::LoadedModel model = eval::load_model(request.weights);
+  options.symmetric = data::category_by_name(model.category).symmetric;
+  double seconds = 0;
+  std::string lines;
+  if (fs::exists(data::frame_path(request.sequence, 0, "meta.txt"))) {
+    const data::SequenceReader reader(request.sequence);
+    const auto [start, extents] = annotated_start(reader, request, model.category);
+    lines = track_poses(reader, model, options, start, extents, seconds);
+  } else {
+    core::check(!request.init_pose.empty() && !request.extents.empty() && request.instance == 0,
+                "{}: no 0000_meta.txt, so it is read as an RGB-D recording (NNNN_color.png, "
+                "NNNN_depth.png): give --init-pose and --extents, and no --instance",
+                request.sequence);
+    lines = track_poses(data::RgbdReader(request.sequence), model, options,
+                        core::parse_pose(request.init_pose, "--init-pose"),
+                        parse_extents(request.extents), seconds);
+  }
+  const auto frames = std::count(lines.begin(), lines.end(), '\n');
+  if (request.out.empty()) {
     fmt::print("{}", lines);
   } else {
-    core::write_text_atomic(out, lines);
-    fmt::print(stderr, "poses: {}\n", out);
+    core::write_text_atomic(request.out, lines);
+    fmt::print(stderr, "poses: {}\n", request.out);
   }
+  fmt::print(stderr, "tracked {} frames at {:.1f} frames/s (reading the images excluded)\n", frames,
+             frames / std::max(seconds, 1e-9));
   return 0;
 }
 
@@ -239,10 +296,9 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   CLI::App app{"sixpack: category-level 6D pose tracking with anchor-based keypoints (6-PACK)"};
   app.require_subcommand(1);
 
-  std::string config_path, resume, out, mesh, pose, intrinsics, weights, sequence, init_pose;
+  std::string config_path, resume, out, mesh, pose, intrinsics, weights;
   std::vector<std::string> overrides;
   bool print_config = false, quiet = false, no_temporal = false;
-  int instance = 1;
   int64_t pairs = 1000;
 
   auto* train_cmd = app.add_subcommand("train", "train a model from a config");
@@ -288,13 +344,25 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
 
   auto* track_cmd =
       app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
-  track_cmd->add_option("--checkpoint", weights, "run or model folder, or .safetensors")
+  TrackRequest track_request;
+  track_cmd
+      ->add_option("--checkpoint", track_request.weights, "run or model folder, or .safetensors")
       ->required();
-  track_cmd->add_option("--sequence", sequence, "scene folder in the NOCS layout")->required();
-  track_cmd->add_option("--instance", instance, "instance id (meta files)");
-  track_cmd->add_option("--init-pose", init_pose,
-                        "initial pose: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
-  track_cmd->add_option("--out", out, "pose file (default: stdout)");
+  track_cmd
+      ->add_option("--sequence", track_request.sequence,
+                   "scene folder in the NOCS layout, or an RGB-D recording (intrinsics.txt, "
+                   "NNNN_color.png, NNNN_depth.png)")
+      ->required();
+  track_cmd
+      ->add_option("--instance", track_request.instance,
+                   "instance id (NOCS layout; default: the first of the model's category)")
+      ->check(CLI::PositiveNumber);
+  track_cmd->add_option(
+      "--init-pose", track_request.init_pose,
+      "initial pose, camera from object: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
+  track_cmd->add_option("--extents", track_request.extents,
+                        "the object's box 'x y z' in metres; default: GT of frame 0");
+  track_cmd->add_option("--out", track_request.out, "pose file (default: stdout)");
   eval::TrackerOptions track_options;
   track_cmd->add_flag("--no-temporal", no_temporal, "previous pose as prior");
   track_cmd
@@ -382,7 +450,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
     if (*track_cmd) {
       track_options.temporal = !no_temporal;
       autograd::set_product_threads(track_threads);
-      return run_track(weights, sequence, instance, init_pose, out, track_options);
+      return run_track(track_request, track_options);
     }
     if (*sensitivity_cmd) return run_sensitivity(weights, sequences_root, every);
     if (*cut_cmd) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "core/errors.h"
@@ -27,6 +28,7 @@ namespace {
 
 constexpr std::array<const char*, 5> kFrameFiles = {"color.png", "depth.png", "mask.png",
                                                     "meta.txt", "pose.json"};
+constexpr std::array<const char*, 2> kRgbdFiles = {"color.png", "depth.png"};
 
 // Bit depth and colour type from the IHDR chunk, which the PNG format puts first: enough to
 // validate hundreds of frames without decoding them.
@@ -165,26 +167,41 @@ std::vector<InstanceAnnotation> parse_pose_json(const std::string& path,
   return out;
 }
 
-// Frame count after checking that 0..N-1 each have all their files.
-int count_frames(const std::string& dir) {
-  static const std::regex kName(
-      R"((\d{4,})_(color\.png|depth\.png|mask\.png|meta\.txt|pose\.json))");
+// Frame count after checking that 0..N-1 each have every file of `suffixes`; N is one past the
+// highest-numbered frame with any of them, other files are ignored.
+int count_frames(const std::string& dir, std::span<const char* const> suffixes) {
+  static const std::regex kName(R"((\d{4,})_(.+))");
   std::map<int, std::set<std::string>> files;
   for (const auto& entry : fs::directory_iterator(dir)) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, m, kName)) files[std::stoi(m[1])].insert(m[2]);
+    if (!std::regex_match(name, m, kName)) continue;
+    const auto wanted = [&](const char* suffix) { return m.str(2) == suffix; };
+    if (std::any_of(suffixes.begin(), suffixes.end(), wanted)) files[std::stoi(m[1])].insert(m[2]);
   }
-  core::check(!files.empty(), "{}: no frames (expected 0000_color.png, ...)", dir);
+  core::check(!files.empty(), "{}: no frames (expected 0000_{}, ...)", dir, suffixes.front());
   const int n = files.rbegin()->first + 1;
   for (int i = 0; i < n; ++i) {
     const auto it = files.find(i);
     core::check(it != files.end(), "{}: frame {} missing (frames must be numbered 0..{})",
                 frame_path(dir, i, "*"), i, n - 1);
-    for (const char* suffix : kFrameFiles)
+    for (const char* suffix : suffixes)
       core::check(it->second.count(suffix) > 0, "{}: missing", frame_path(dir, i, suffix));
   }
   return n;
+}
+
+void check_rgbd_pngs(const std::string& dir, int i, const core::Intrinsics& k) {
+  check_png(frame_path(dir, i, "color.png"), 8, 2, "colour", k);
+  check_png(frame_path(dir, i, "depth.png"), 16, 0, "depth", k);
+}
+
+SequenceFrame read_rgbd(const std::string& dir, int index) {
+  SequenceFrame f;
+  f.index = index;
+  f.rgb = render::load_color_png(frame_path(dir, index, "color.png"));
+  f.depth = render::load_depth_png(frame_path(dir, index, "depth.png"));
+  return f;
 }
 
 bool same_instances(const std::vector<InstanceInfo>& a, const std::vector<InstanceInfo>& b) {
@@ -226,10 +243,9 @@ std::string format_meta(const std::vector<InstanceInfo>& instances) {
 SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   core::check(fs::is_directory(dir), "{}: not a directory", dir);
   intrinsics_ = core::load_intrinsics((fs::path(dir) / "intrinsics.txt").string());
-  const int n = count_frames(dir);
+  const int n = count_frames(dir, kFrameFiles);
   for (int i = 0; i < n; ++i) {
-    check_png(frame_path(dir, i, "color.png"), 8, 2, "colour", intrinsics_);
-    check_png(frame_path(dir, i, "depth.png"), 16, 0, "depth", intrinsics_);
+    check_rgbd_pngs(dir, i, intrinsics_);
     check_png(frame_path(dir, i, "mask.png"), 8, 0, "mask", intrinsics_);
     const std::string meta_path = frame_path(dir, i, "meta.txt");
     std::vector<InstanceInfo> meta = parse_meta(meta_path);
@@ -264,14 +280,25 @@ const std::vector<InstanceAnnotation>& SequenceReader::annotations(int index) co
 }
 
 SequenceFrame SequenceReader::frame(int index) const {
-  SequenceFrame f;
-  f.index = index;
-  f.instances = annotations(index);
-  f.rgb = render::load_color_png(frame_path(dir_, index, "color.png"));
-  f.depth = render::load_depth_png(frame_path(dir_, index, "depth.png"));
+  const auto& instances = annotations(index);
+  SequenceFrame f = read_rgbd(dir_, index);
+  f.instances = instances;
   f.mask = render::load_mask_png(frame_path(dir_, index, "mask.png"));
   f.mask.setTo(0, f.mask == 255);
   return f;
+}
+
+RgbdReader::RgbdReader(const std::string& dir) : dir_(dir) {
+  core::check(fs::is_directory(dir), "{}: not a directory", dir);
+  intrinsics_ = core::load_intrinsics((fs::path(dir) / "intrinsics.txt").string());
+  size_ = count_frames(dir, kRgbdFiles);
+  for (int i = 0; i < size_; ++i) check_rgbd_pngs(dir, i, intrinsics_);
+}
+
+SequenceFrame RgbdReader::frame(int index) const {
+  core::check(index >= 0 && index < size_, "{}: frame {} out of range 0..{}", dir_, index,
+              size_ - 1);
+  return read_rgbd(dir_, index);
 }
 
 std::vector<std::string> list_sequences(const std::string& root) {

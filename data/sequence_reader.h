@@ -74,6 +74,31 @@ class SequenceReader {
   std::vector<std::vector<InstanceAnnotation>> annotations_;
 };
 
+// An RGB-D recording without annotations, for tracking one's own video:
+//
+//   <dir>/intrinsics.txt            as above
+//   <dir>/NNNN_color.png            8-bit RGB
+//   <dir>/NNNN_depth.png            16-bit grey, millimetres (0 = missing)
+//
+// Other files are ignored, so a scene in the NOCS layout reads as one too.
+class RgbdReader {
+ public:
+  // Validates every frame's PNG headers against intrinsics.txt up front; errors are core::Error
+  // naming the file.
+  explicit RgbdReader(const std::string& dir);
+
+  const std::string& dir() const { return dir_; }
+  int size() const { return size_; }
+  const core::Intrinsics& intrinsics() const { return intrinsics_; }
+  // Decodes the frame's colour and depth (no mask, no instances).
+  SequenceFrame frame(int index) const;
+
+ private:
+  std::string dir_;
+  int size_ = 0;
+  core::Intrinsics intrinsics_;
+};
+
 // The scene folders under `root` that contain an intrinsics.txt, sorted by the number in their
 // name (scene_2 before scene_10). An error when there is none.
 std::vector<std::string> list_sequences(const std::string& root);

@@ -1,8 +1,10 @@
 // The sixpack command as a user meets it: bad configs exit 2 with a message naming the file, line
-// and key, and write nothing.
+// and key, and write nothing; `track` reads a NOCS-layout scene or a plain RGB-D recording.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -102,6 +104,91 @@ TEST_F(CliTest, CompareTablesTwoReportsAndNamesABadOne) {
   const Outcome o = run("compare " + report + " " + bad);
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find(bad + ": not valid JSON"), std::string::npos) << o.output;
+}
+
+// An RGB-D recording of the unit cube (tests/data/data/cube.obj) 4 m away, moving 1 cm a frame
+// in x, rendered by `sixpack render` at 160x120; `with_annotations` adds the NOCS layout's masks
+// (from the render), meta files naming it instance 1 of `category_id`, and its GT poses.
+class TrackTest : public CliTest {
+ protected:
+  static constexpr int kFrames = 3;
+
+  void record(bool with_annotations, int category_id = 6) {
+    const std::string k =
+        write("rec/intrinsics.txt", "# fx fy cx cy width height\n150 150 80 60 160 120\n");
+    for (int i = 0; i < kFrames; ++i) {
+      const fs::path tmp = dir / fmt::format("render_{}", i);
+      const Outcome o = run(fmt::format(
+          "render --mesh tests/data/data/cube.obj --pose '1 0 0 0 1 0 0 0 1 | {} -0.5 3.5' "
+          "--intrinsics {} --out {}",
+          -0.5 + 0.01 * i, k, tmp.string()));
+      ASSERT_EQ(o.exit_code, 0) << o.output;
+      std::vector<std::string> kept = {"color.png", "depth.png"};
+      if (with_annotations) kept.emplace_back("mask.png");
+      for (const auto& suffix : kept)
+        fs::rename(tmp / ("0000_" + suffix), dir / "rec" / fmt::format("{:04d}_{}", i, suffix));
+      if (!with_annotations) continue;
+      write(fmt::format("rec/{:04d}_meta.txt", i), fmt::format("1 {} cube\n", category_id));
+      write(fmt::format("rec/{:04d}_pose.json", i),
+            fmt::format(R"({{"instances": [{{"instance_id": 1, "pose": [1, 0, 0, {}, 0, 1, 0, 0,
+            0, 0, 1, 4, 0, 0, 0, 1], "extents": [1, 1, 1]}}]}})",
+                        0.01 * i));
+    }
+  }
+
+  Outcome track(const std::string& more) {
+    return run("track --checkpoint models/pretrained/mug_cut --sequence " + path("rec") +
+               " --threads 1 " + more);
+  }
+
+  static constexpr const char* kStart = "--init-pose '1 0 0 0 1 0 0 0 1 | 0 0 4' --extents '1 1 1'";
+};
+
+TEST_F(TrackTest, RgbdRecordingTracksAsTheSameSceneInTheNocsLayout) {
+  record(false);
+  const Outcome plain = track(std::string(kStart) + " --out " + path("plain.txt"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_NE(plain.output.find("tracked 3 frames at"), std::string::npos) << plain.output;
+  const std::string poses = sixpack::core::read_text(path("plain.txt"));
+  EXPECT_EQ(std::count(poses.begin(), poses.end(), '\n'), kFrames) << poses;
+  EXPECT_EQ(poses.find("nan"), std::string::npos) << poses;
+
+  record(true);  // the same images with their annotations: GT of frame 0 is the start given above
+  const Outcome nocs = track("--out " + path("nocs.txt"));
+  ASSERT_EQ(nocs.exit_code, 0) << nocs.output;
+  EXPECT_EQ(sixpack::core::read_text(path("nocs.txt")), poses);
+}
+
+TEST_F(TrackTest, RgbdRecordingNeedsTheStartAndTheBox) {
+  record(false);
+  for (const std::string& args :
+       {std::string("--extents '1 1 1'"), std::string("--init-pose '1 0 0 0 1 0 0 0 1 | 0 0 4'"),
+        std::string(kStart) + " --instance 1"}) {
+    const Outcome o = track(args + " --out " + path("poses.txt"));
+    EXPECT_EQ(o.exit_code, 1) << args;
+    EXPECT_NE(o.output.find("rec: no 0000_meta.txt, so it is read as an RGB-D recording"),
+              std::string::npos)
+        << o.output;
+    EXPECT_FALSE(fs::exists(path("poses.txt")));
+  }
+  const Outcome flat = track("--init-pose '1 0 0 0 1 0 0 0 1 | 0 0 4' --extents '1 0 1'");
+  EXPECT_EQ(flat.exit_code, 1);
+  EXPECT_NE(flat.output.find("--extents \"1 0 1\": the sides must be positive"), std::string::npos)
+      << flat.output;
+}
+
+TEST_F(TrackTest, NocsSceneNamesAnInstanceOfAnotherCategory) {
+  record(true, 1);  // a bottle
+  const Outcome o = track("");
+  EXPECT_EQ(o.exit_code, 1);
+  EXPECT_NE(o.output.find("no instance of the model's category mug"), std::string::npos)
+      << o.output;
+  const Outcome named = track("--instance 1");
+  EXPECT_EQ(named.exit_code, 1);
+  EXPECT_NE(named.output.find("instance 1 is a bottle; the model models/pretrained/mug_cut tracks "
+                              "the mug category"),
+            std::string::npos)
+      << named.output;
 }
 
 }  // namespace

@@ -169,6 +169,39 @@ TEST_F(SequenceReaderTest, SceneJsonGivesFpsAndMeshPaths) {
   EXPECT_THAT(open_error(), AllOf(HasSubstr("scene.json"), HasSubstr("none.obj")));
 }
 
+TEST_F(SequenceReaderTest, RgbdRecordingNeedsOnlyColourAndDepth) {
+  for (int i = 0; i < 3; ++i) {
+    for (const char* suffix : {"mask.png", "meta.txt", "pose.json"})
+      fs::remove(frame_path(dir, i, suffix));
+  }
+  EXPECT_THAT(open_error(), HasSubstr("missing"));  // no longer a NOCS-layout scene
+  const RgbdReader reader(dir);
+  ASSERT_EQ(reader.size(), 3);
+  EXPECT_DOUBLE_EQ(reader.intrinsics().fx, 30.0);
+  for (int i = 0; i < 3; ++i) {
+    const SequenceFrame f = reader.frame(i);
+    EXPECT_EQ(f.index, i);
+    EXPECT_TRUE(f.mask.empty());
+    EXPECT_TRUE(f.instances.empty());
+    EXPECT_EQ(cv::norm(f.rgb, frames[i].rgb, cv::NORM_INF), 0.0);
+    EXPECT_LE(cv::norm(f.depth, frames[i].depth, cv::NORM_INF), 0.0005 + 1e-6);  // millimetres
+  }
+  EXPECT_THAT(error_of([&] { reader.frame(3); }), HasSubstr("frame 3 out of range 0..2"));
+}
+
+TEST_F(SequenceReaderTest, RgbdRecordingNamesAMissingOrWrongImage) {
+  const auto rgbd_error = [&] { return error_of([&] { RgbdReader reader(dir); }); };
+  EXPECT_EQ(RgbdReader(dir).size(), 3);  // the NOCS layout's other files are ignored
+  cv::imwrite(dir + "/0002_depth.png", cv::Mat(k.height, k.width, CV_8UC1, cv::Scalar(9)));
+  EXPECT_THAT(rgbd_error(), AllOf(HasSubstr("0002_depth.png"), HasSubstr("16-bit")));
+  fs::remove(dir + "/0001_color.png");
+  EXPECT_THAT(rgbd_error(), AllOf(HasSubstr("0001_color.png"), HasSubstr("missing")));
+  for (int i = 0; i < 3; ++i) fs::remove(frame_path(dir, i, "depth.png"));
+  fs::remove(dir + "/0000_color.png");
+  fs::remove(dir + "/0002_color.png");
+  EXPECT_THAT(rgbd_error(), HasSubstr("no frames (expected 0000_color.png"));
+}
+
 TEST(ListSequences, NumericOrderAndOnlySceneFolders) {
   const fs::path root = fs::temp_directory_path() / fmt::format("sixpack_list_{}", ::getpid());
   fs::remove_all(root);
