@@ -35,12 +35,12 @@ const Scene& scene() {
   return kScene;
 }
 
-// Arg: the threads the network's products are split over (autograd::set_product_threads).
-void time_tracking(benchmark::State& state, const models::NetConfig& config) {
+// threads: those the network's products are split over (autograd::set_product_threads).
+void time_tracking(benchmark::State& state, const models::NetConfig& config, int64_t threads) {
   data::FrameSettings frame_settings;
   frame_settings.crop_size = config.crop_size;
   core::tune_allocator();
-  autograd::set_product_threads(static_cast<int>(state.range(0)));
+  autograd::set_product_threads(static_cast<int>(threads));
   const Scene& s = scene();
   const models::SixPackNet<float> net(config, 1);
   // Random keypoints would walk the cube off the object and later frames would skip the network
@@ -61,14 +61,17 @@ void time_tracking(benchmark::State& state, const models::NetConfig& config) {
   state.counters["frames_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-void BM_SixPackTrack(benchmark::State& state) { time_tracking(state, models::NetConfig{}); }
+// Arg: threads.
+void BM_SixPackTrack(benchmark::State& state) {
+  time_tracking(state, models::NetConfig{}, state.range(0));
+}
 BENCHMARK(BM_SixPackTrack)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // A model cut by `sixpack cut-colour`: no RGB encoder.
 void BM_SixPackTrackWithoutColour(benchmark::State& state) {
   models::NetConfig config;
   config.colour = false;
-  time_tracking(state, config);
+  time_tracking(state, config, state.range(0));
 }
 BENCHMARK(BM_SixPackTrackWithoutColour)
     ->Arg(1)
@@ -76,13 +79,17 @@ BENCHMARK(BM_SixPackTrackWithoutColour)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// The published camera's and bowl's 48-pixel RGB crop (models/pretrained/*_crop48).
-void BM_SixPackTrackCrop48(benchmark::State& state) {
+// Smaller RGB crops (args: crop side, threads): the published camera's and bowl's 48 pixels
+// (models/pretrained/*_crop48), and 40.
+void BM_SixPackTrackCrop(benchmark::State& state) {
   models::NetConfig config;
-  config.crop_size = 48;
-  time_tracking(state, config);
+  config.crop_size = static_cast<int>(state.range(0));
+  time_tracking(state, config, state.range(1));
 }
-BENCHMARK(BM_SixPackTrackCrop48)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SixPackTrackCrop)
+    ->ArgsProduct({{48, 40}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_PrepareFrame(benchmark::State& state) {
   const Scene& s = scene();
