@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench"  # report directory name under run.root
-  root: "runs/s21"  # folder holding run directories
+  root: "runs/s22"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -19,7 +19,7 @@ sequences:
 models:
   bottle: "models/pretrained/bottle_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   bowl: "models/pretrained/bowl_crop48/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  camera: "models/pretrained/camera_crop48/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  camera: "models/pretrained/camera_motion180/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   can: "models/pretrained/can_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   laptop: "models/pretrained/laptop_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   mug: "models/pretrained/mug_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
@@ -67,6 +67,6 @@ report:
   sample_frames: 3  # frames drawn per category
   solo_frames: 100  # speed alone: frames of each category's first track timed one object at a time (0: off)
   solo_threads: 2  # speed alone: threads the network's products use
-  solo_repeats: 3  # speed alone: runs over each category's frames, of which the median counts (the host's other load varies)
+  solo_repeats: 3  # speed alone: runs over each category's frames, of which the median counts (the host's other load varies; the runs go round the categories)
   resamples: 2000  # bootstrap resamples of the tracks for confidence intervals (0: none)
   confidence: 0.95  # level of the confidence intervals
