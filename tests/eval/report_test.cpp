@@ -157,7 +157,9 @@ TEST_F(Report, SpeedAloneIsReportedOnlyWhenMeasured) {
                     "300 frames"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("median of 3 runs); by category: mug 160.0, can 80.0."), std::string::npos)
+  EXPECT_NE(md.find("median of 3 runs, the runs going round the categories); by category: mug "
+                    "160.0, can 80.0."),
+            std::string::npos)
       << md;
   const auto json = nlohmann::json::parse(core::read_text(path("report.json")));
   EXPECT_EQ(json.at("speed_alone").at("frames"), 300);
