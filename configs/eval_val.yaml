@@ -15,9 +15,9 @@ sequences:
     val: 10
 models:
   bottle: models/pretrained/bottle_cut/weights.safetensors
-  bowl: models/pretrained/bowl_crop48/weights.safetensors
+  bowl: models/pretrained/bowl_motion180/weights.safetensors
   camera: models/pretrained/camera_motion180/weights.safetensors
-  can: models/pretrained/can_cut/weights.safetensors
+  can: models/pretrained/can_motion180/weights.safetensors
   laptop: models/pretrained/laptop_cut/weights.safetensors
   mug: models/pretrained/mug_cut/weights.safetensors
 methods:
