@@ -2,7 +2,7 @@ seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
   name: "bench"  # report directory name under run.root
-  root: "runs/s22"  # folder holding run directories
+  root: "runs/s23"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -18,9 +18,9 @@ sequences:
     val: 4  # val instances per category, cycled over the scenes
 models:
   bottle: "models/pretrained/bottle_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  bowl: "models/pretrained/bowl_crop48/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  bowl: "models/pretrained/bowl_motion180/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   camera: "models/pretrained/camera_motion180/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
-  can: "models/pretrained/can_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
+  can: "models/pretrained/can_motion180/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   laptop: "models/pretrained/laptop_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
   mug: "models/pretrained/mug_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
 no_anchor:
