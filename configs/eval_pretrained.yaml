@@ -16,9 +16,9 @@ models:
   mug: models/pretrained/mug_cut/weights.safetensors
 no_anchor:
   bottle: models/pretrained/bottle_noanchor_cut/weights.safetensors
-  bowl: models/pretrained/bowl_noanchor/weights.safetensors
-  camera: models/pretrained/camera_noanchor_cut/weights.safetensors
-  can: models/pretrained/can_noanchor/weights.safetensors
+  bowl: models/pretrained/bowl_noanchor_motion180/weights.safetensors
+  camera: models/pretrained/camera_noanchor_motion180/weights.safetensors
+  can: models/pretrained/can_noanchor_motion180/weights.safetensors
   laptop: models/pretrained/laptop_noanchor/weights.safetensors
   mug: models/pretrained/mug_noanchor/weights.safetensors
 tracker:
