@@ -1,7 +1,7 @@
 seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
-  name: "bench"  # report directory name under run.root
+  name: "bench_na"  # report directory name under run.root
   root: "runs/s23"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
@@ -25,9 +25,9 @@ models:
   mug: "models/pretrained/mug_cut/weights.safetensors"  # 6-PACK run dir or weights (.safetensors); empty: category not evaluated
 no_anchor:
   bottle: "models/pretrained/bottle_noanchor_cut/weights.safetensors"  # no-anchor ablation run dir or weights
-  bowl: "models/pretrained/bowl_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
-  camera: "models/pretrained/camera_noanchor_cut/weights.safetensors"  # no-anchor ablation run dir or weights
-  can: "models/pretrained/can_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
+  bowl: "models/pretrained/bowl_noanchor_motion180/weights.safetensors"  # no-anchor ablation run dir or weights
+  camera: "models/pretrained/camera_noanchor_motion180/weights.safetensors"  # no-anchor ablation run dir or weights
+  can: "models/pretrained/can_noanchor_motion180/weights.safetensors"  # no-anchor ablation run dir or weights
   laptop: "models/pretrained/laptop_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
   mug: "models/pretrained/mug_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
 methods:
