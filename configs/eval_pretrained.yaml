@@ -21,6 +21,10 @@ no_anchor:
   can: models/pretrained/can_noanchor_motion180/weights.safetensors
   laptop: models/pretrained/laptop_noanchor/weights.safetensors
   mug: models/pretrained/mug_noanchor/weights.safetensors
+methods:
+  # ICP again on the object's own points only (its GT mask): a diagnostic of how much of ICP's
+  # score comes from the static scene the search cube also holds (table, neighbours, occluders).
+  icp_object_points: true
 tracker:
   # The bottle's search cube keeps the reference keypoints' axes until they are renewed: on the
   # two ten-scene validation sets ours' 5°5cm for the bottle rose 11.6 points [+2.4, +23.0]

@@ -42,6 +42,9 @@ core::ConfigSchema make_schema() {
     s.add_string("no_anchor." + category.name, "", {}, "no-anchor ablation run dir or weights");
   }
   s.add_bool("methods.icp", true, "Open3D point-to-plane ICP baseline");
+  s.add_bool("methods.icp_object_points", false,
+             "diagnostic: the same ICP on the object's own points only (its GT mask), without "
+             "the static scene that the search cube also holds");
   s.add_bool("methods.no_anchor", true, "KeypointNet-like ablation (needs no_anchor.*)");
   s.add_bool("methods.ours_no_temporal", true, "6-PACK without temporal prediction");
   s.add_bool("methods.ours", true, "6-PACK");

@@ -60,11 +60,13 @@ class SixPackMethod : public MethodTracker {
   KeypointTracker tracker_;
 };
 
-// Open3D ICP on the points of the search cube around the previous pose.
+// Open3D ICP on the points of the search cube around the previous pose; with an `object_id`
+// (> 0), only on the points of that instance's GT mask.
 class IcpMethod : public MethodTracker {
  public:
-  IcpMethod(const IcpConfig& icp, int points, const core::Intrinsics& k, uint64_t seed)
-      : icp_(icp), intrinsics_(k), rng_(seed) {
+  IcpMethod(const IcpConfig& icp, int points, const core::Intrinsics& k, uint64_t seed,
+            int object_id)
+      : icp_(icp), intrinsics_(k), rng_(seed), object_id_(object_id) {
     crop_.num_points = points;
     crop_.min_points = icp.min_points;
     crop_.anchor_grid = 1;
@@ -85,8 +87,8 @@ class IcpMethod : public MethodTracker {
 
  private:
   std::vector<Eigen::Vector3d> cloud(const data::SequenceFrame& f, const core::Pose& prior) {
-    const auto frame =
-        data::prepare_frame(f.rgb, f.depth, intrinsics_, prior, extents_, crop_, rng_);
+    const cv::Mat depth = object_id_ > 0 ? instance_depth(f.depth, f.mask, object_id_) : f.depth;
+    const auto frame = data::prepare_frame(f.rgb, depth, intrinsics_, prior, extents_, crop_, rng_);
     return frame ? frame->camera_points() : std::vector<Eigen::Vector3d>();
   }
 
@@ -95,6 +97,7 @@ class IcpMethod : public MethodTracker {
   std::mt19937_64 rng_;
   data::FrameSettings crop_;
   Eigen::Vector3d extents_ = Eigen::Vector3d::Ones();
+  int object_id_;
 };
 
 enum class Group { kMain, kInitSeed, kDropped };
@@ -107,6 +110,7 @@ struct RunSpec {
   uint64_t noise_seed = 0;
   double drop = 0;
   bool draw = false;
+  bool object_points = false;  // ICP: the object's GT mask only
 };
 
 struct Track {
@@ -211,6 +215,9 @@ std::vector<RunSpec> run_specs(const core::Config& c,
   const auto seed = static_cast<uint64_t>(c.get_int("seed"));
   std::vector<RunSpec> specs;
   if (c.get_bool("methods.icp")) specs.push_back({"ICP", Group::kMain, nullptr, base, seed});
+  if (c.get_bool("methods.icp_object_points")) {
+    specs.push_back({kIcpObjectPoints, Group::kMain, nullptr, base, seed, 0.0, false, true});
+  }
   if (c.get_bool("methods.no_anchor") && !no_anchor.empty()) {
     specs.push_back({"no-anchor", Group::kMain, &no_anchor, base, seed});
   }
@@ -400,7 +407,8 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         t.category = category.name;
         t.symmetric = category.symmetric;
         if (spec.models == nullptr) {
-          t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed);
+          t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed,
+                                                  spec.object_points ? info.instance_id : 0);
         } else if (spec.models->count(category.name)) {
           t.tracker =
               std::make_unique<SixPackMethod>(spec.models->at(category.name), reader.intrinsics(),

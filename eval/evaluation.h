@@ -24,6 +24,9 @@ struct TrackSummary {
   int64_t start_pixels = 0;  // the object's mask pixels in the track's first frame
 };
 
+// The diagnostic column of `methods.icp_object_points`: ICP given the object's GT mask.
+inline constexpr const char* kIcpObjectPoints = "ICP, object points (GT mask)";
+
 struct MethodResult {
   std::string name;  // "ICP", "no-anchor", "ours w/o temporal", "ours"
   std::map<std::string, MetricAccumulator> by_category;

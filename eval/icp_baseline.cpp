@@ -8,6 +8,8 @@
 
 #include <algorithm>
 
+#include "core/errors.h"
+
 namespace sixpack::eval {
 namespace {
 
@@ -55,6 +57,14 @@ std::optional<core::Pose> register_usable(const std::vector<Eigen::Vector3d>& pr
 }
 
 }  // namespace
+
+cv::Mat instance_depth(const cv::Mat& depth, const cv::Mat& mask, int instance_id) {
+  core::check(depth.type() == CV_32FC1 && mask.type() == CV_8UC1 && depth.size() == mask.size(),
+              "instance_depth: depth and mask must be CV_32F and CV_8U maps of one size");
+  cv::Mat out = depth.clone();
+  out.setTo(0, mask != instance_id);
+  return out;
+}
 
 std::optional<core::Pose> estimate_motion(const std::vector<Eigen::Vector3d>& previous,
                                           const std::vector<Eigen::Vector3d>& current,

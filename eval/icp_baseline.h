@@ -2,6 +2,7 @@
 // The paper's ICP baseline: frame-to-frame point-to-plane ICP (Open3D), started from the previous
 // pose. Open3D stays inside icp_baseline.cpp: its headers are slow to compile.
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct IcpConfig {
 std::optional<core::Pose> estimate_motion(const std::vector<Eigen::Vector3d>& previous,
                                           const std::vector<Eigen::Vector3d>& current,
                                           const IcpConfig& config);
+
+// The depth map (CV_32F metres) with every pixel outside `instance_id`'s mask (CV_8U ids) set to
+// 0, no depth: ICP on the object's own points, without the static scene around it.
+cv::Mat instance_depth(const cv::Mat& depth, const cv::Mat& mask, int instance_id);
 
 class IcpTracker {
  public:

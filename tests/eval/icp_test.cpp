@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/errors.h"
 #include "eval/icp_baseline.h"
 
 namespace sixpack::eval {
@@ -84,6 +85,28 @@ TEST(IcpTest, EmptyStartAdoptsTheFirstUsableCloud) {
   const core::Pose est = tracker.track(in_camera(box_surface(4000, 2), moved));
   EXPECT_LT((est.t - moved.t).norm(), 0.001);
   EXPECT_FALSE(estimate_motion({}, {}, IcpConfig{}).has_value());
+}
+
+// The object-points diagnostic keeps the depth of the instance's mask pixels and removes the rest
+// (the table, neighbours and occluders that the search cube also holds).
+TEST(IcpTest, InstanceDepthKeepsOnlyTheMaskedPixels) {
+  cv::Mat depth(4, 5, CV_32FC1), mask(4, 5, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = 0; c < depth.cols; ++c) depth.at<float>(r, c) = 0.5f + 0.01f * (r * 5 + c);
+  }
+  mask.at<uint8_t>(1, 2) = 3;
+  mask.at<uint8_t>(2, 4) = 3;
+  mask.at<uint8_t>(3, 0) = 7;  // another instance
+  const cv::Mat kept = instance_depth(depth, mask, 3);
+  for (int r = 0; r < depth.rows; ++r) {
+    for (int c = 0; c < depth.cols; ++c) {
+      const float expected = mask.at<uint8_t>(r, c) == 3 ? depth.at<float>(r, c) : 0.0f;
+      EXPECT_EQ(kept.at<float>(r, c), expected) << r << ", " << c;
+    }
+  }
+  EXPECT_EQ(depth.at<float>(0, 0), 0.5f);  // the input is left alone
+  EXPECT_THROW(instance_depth(depth, cv::Mat(3, 5, CV_8UC1), 3), core::Error);
+  EXPECT_THROW(instance_depth(mask, mask, 3), core::Error);
 }
 
 }  // namespace
