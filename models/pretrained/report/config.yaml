@@ -1,8 +1,8 @@
 seed: 1  # seed of the initial-pose noise and frame sampling
 threads: 0  # tracking threads (0: one per core)
 run:
-  name: "bench_na"  # report directory name under run.root
-  root: "runs/s23"  # folder holding run directories
+  name: "bench"  # report directory name under run.root
+  root: "runs/s24"  # folder holding run directories
 sequences:
   root: "datasets/sequences"  # test sequences (NOCS layout)
   generate: true  # render the sequences first if root holds none
@@ -32,6 +32,7 @@ no_anchor:
   mug: "models/pretrained/mug_noanchor/weights.safetensors"  # no-anchor ablation run dir or weights
 methods:
   icp: true  # Open3D point-to-plane ICP baseline
+  icp_object_points: true  # diagnostic: the same ICP on the object's own points only (its GT mask), without the static scene that the search cube also holds
   no_anchor: true  # KeypointNet-like ablation (needs no_anchor.*)
   ours_no_temporal: true  # 6-PACK without temporal prediction
   ours: true  # 6-PACK
