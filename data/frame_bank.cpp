@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -319,10 +320,13 @@ void write_view(const BankView& view, const std::string& path) {
   core::write_bytes_atomic(path, w.bytes);
 }
 
-BankView read_view(const std::string& path) {
-  Reader r(core::read_bytes(path), path);
+namespace {
+
+// Magic, crop and pose: what precedes the images.
+constexpr size_t kViewHeaderBytes = sizeof(kViewMagic) + 4 * sizeof(int32_t) + 12 * sizeof(double);
+
+void read_view_header(Reader& r, const std::string& path, BankView& view) {
   r.expect_magic(kViewMagic, "sixpack bank view");
-  BankView view;
   view.crop.x = r.get<int32_t>();
   view.crop.y = r.get<int32_t>();
   view.crop.width = r.get<int32_t>();
@@ -333,6 +337,26 @@ BankView read_view(const std::string& path) {
               view.crop.x, view.crop.y);
   view.pose = r.get_pose();
   core::check(is_pose(view.pose), "{}: the pose is not a finite rigid motion", path);
+}
+
+}  // namespace
+
+core::Pose read_view_pose(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  core::check(in.good(), "{}: cannot open", path);
+  std::vector<uint8_t> header(kViewHeaderBytes);
+  in.read(reinterpret_cast<char*>(header.data()), static_cast<std::streamsize>(header.size()));
+  header.resize(static_cast<size_t>(in.gcount()));
+  Reader r(std::move(header), path);
+  BankView view;
+  read_view_header(r, path, view);
+  return view.pose;
+}
+
+BankView read_view(const std::string& path) {
+  Reader r(core::read_bytes(path), path);
+  BankView view;
+  read_view_header(r, path, view);
   const cv::Size size = view.crop.size();
   view.rgb = decode_png(r.get_array<uint8_t>(), CV_8UC3, size, path, "colour");
   view.depth = decode_png(r.get_array<uint8_t>(), CV_16UC1, size, path, "depth");
@@ -501,6 +525,13 @@ FrameBank::FrameBank(const std::string& dir) : dir_(dir) {
   }
 }
 
+core::Pose FrameBank::view_pose(int instance, int index) const {
+  core::check(instance >= 0 && instance < static_cast<int>(instances_.size()) && index >= 0 &&
+                  index < views_,
+              "{}: no view {} of instance {}", dir_, index, instance);
+  return read_view_pose(view_path(dir_, instances_[static_cast<size_t>(instance)].name, index));
+}
+
 std::vector<int> FrameBank::instances_of(Split split) const {
   std::vector<int> out;
   for (size_t i = 0; i < instances_.size(); ++i)
@@ -532,15 +563,51 @@ BankPairs::BankPairs(const FrameBank& bank, const BankPairSettings& settings)
               "{}: the bank's crops allow a cube factor up to {}, the config asks for {}; make a "
               "bank with a wider margin",
               bank.dir(), bank.max_cube_factor(), settings.frame.cube_factor);
+  if (settings.max_view_change < std::numbers::pi) partners_ = view_partners();
+}
+
+std::vector<std::vector<std::vector<int>>> BankPairs::view_partners() const {
+  std::vector<std::vector<std::vector<int>>> partners(bank_.instances().size());
+  const double min_cosine = std::cos(settings_.max_view_change);
+  for (int i : instances_) {
+    std::vector<Eigen::Vector3d> sight(static_cast<size_t>(bank_.views()));
+    for (int v = 0; v < bank_.views(); ++v) {
+      const core::Pose pose = bank_.view_pose(i, v);
+      sight[static_cast<size_t>(v)] = (-pose.R.transpose() * pose.t).normalized();
+    }
+    auto& of_instance = partners[static_cast<size_t>(i)];
+    of_instance.resize(sight.size());
+    for (size_t a = 0; a < sight.size(); ++a) {
+      size_t nearest = a == 0 ? 1 : 0;
+      for (size_t b = 0; b < sight.size(); ++b) {
+        if (b == a) continue;
+        const double cosine = sight[a].dot(sight[b]);
+        if (cosine >= min_cosine) of_instance[a].push_back(static_cast<int>(b));
+        if (cosine > sight[a].dot(sight[nearest])) nearest = b;
+      }
+      if (of_instance[a].empty()) of_instance[a].push_back(static_cast<int>(nearest));
+    }
+  }
+  return partners;
+}
+
+int BankPairs::second_view(int instance, int first, std::mt19937_64& rng) const {
+  if (!partners_.empty())
+    return pick(partners_[static_cast<size_t>(instance)][static_cast<size_t>(first)], rng);
+  const int v = std::uniform_int_distribution<int>(0, bank_.views() - 2)(rng);
+  return v >= first ? v + 1 : v;
 }
 
 void swap_background(BankView& view, const BankView& source) {
-  cv::Mat rgb, depth;
+  cv::Mat rgb, depth, source_mask;
   cv::resize(source.rgb, rgb, view.crop.size(), 0, 0, cv::INTER_LINEAR);
   cv::resize(source.depth, depth, view.crop.size(), 0, 0, cv::INTER_NEAREST);
+  cv::resize(source.mask, source_mask, view.crop.size(), 0, 0, cv::INTER_NEAREST);
   const cv::Mat object = view.mask == 1 & view.depth > 0;
-  const cv::Mat background = view.mask == 0;
-  const cv::Mat readings = background & depth > 0;
+  // The source's own instance sits at its crop's centre, so pasted it would be a second instance
+  // of the category on top of this one: only the source's background is taken.
+  const cv::Mat replaced = view.mask == 0 & source_mask == 0;
+  const cv::Mat readings = replaced & depth > 0;
   if (cv::countNonZero(object) == 0 || cv::countNonZero(readings) == 0) return;
   const double shift = cv::mean(view.depth, object)[0] - cv::mean(depth, readings)[0];
   cv::Mat shifted;
@@ -549,8 +616,8 @@ void swap_background(BankView& view, const BankView& source) {
   shifted.setTo(1, shifted < 1);  // still a reading, however far the shift
   shifted.setTo(0, depth == 0);   // holes stay holes
   shifted.convertTo(depth, CV_16UC1);
-  rgb.copyTo(view.rgb, background);
-  depth.copyTo(view.depth, background);
+  rgb.copyTo(view.rgb, replaced);
+  depth.copyTo(view.depth, replaced);
 }
 
 std::optional<core::PreparedFrame> BankPairs::prepare(BankView view, const BankInstance& instance,
@@ -577,8 +644,7 @@ core::TrainingPair BankPairs::make(uint64_t seed, int64_t index) const {
     const int which = pick(instances_, rng);
     const BankInstance& instance = bank_.instances()[static_cast<size_t>(which)];
     const int v0 = std::uniform_int_distribution<int>(0, bank_.views() - 1)(rng);
-    int v1 = std::uniform_int_distribution<int>(0, bank_.views() - 2)(rng);
-    if (v1 >= v0) ++v1;
+    const int v1 = second_view(which, v0, rng);
     core::TrainingPair pair;
     pair.category = category.index();
     pair.symmetric = category.symmetric;

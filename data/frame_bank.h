@@ -79,13 +79,16 @@ struct BankInstance {
 };
 
 // The view's background (every pixel off its mask), colour and depth, replaced by the source's
-// resized to the view's crop, its depth shifted so that the mean of its readings there equals the
-// mean of the instance's. A view without readings on the instance, or a source without any on
-// the background, is left as it is.
+// background resized to the view's crop, its depth shifted so that the mean of its readings there
+// equals the mean of the instance's. Where the source shows its own instance, the view keeps its
+// background. A view without readings on the instance, or a source without any on its background
+// there, is left as it is.
 void swap_background(BankView& view, const BankView& source);
 
 void write_view(const BankView& view, const std::string& path);
 BankView read_view(const std::string& path);
+// The view's pose alone, from the file's header.
+core::Pose read_view_pose(const std::string& path);
 void write_bank_instance(const BankInstance& instance, const std::string& path);
 BankInstance read_bank_instance(const std::string& path);
 
@@ -124,6 +127,7 @@ class FrameBank {
   const std::vector<BankInstance>& instances() const { return instances_; }
   std::vector<int> instances_of(Split split) const;  // indices into instances()
   BankView view(int instance, int index) const;      // read and validated
+  core::Pose view_pose(int instance, int index) const;
 
  private:
   std::string dir_;
@@ -146,6 +150,11 @@ struct BankPairSettings {
   // replaced by that of another random view of the split, its depth shifted so that its mean
   // equals the instance's: the released loader's swap, so the network cannot lean on the table.
   double background_swap = 0;
+  // The second view's line of sight (camera centre seen from the object's centre, object frame)
+  // lies at most this far from the first's, radians; a view with no other that close pairs with
+  // its nearest. pi: any two views, as the released loader. Our tracker matches keypoints over a
+  // keyframe chain, so it needs them consistent over small view changes only.
+  double max_view_change = std::numbers::pi;
   int max_attempts = 50;
 };
 
@@ -160,10 +169,14 @@ class BankPairs {
  private:
   std::optional<core::PreparedFrame> prepare(BankView view, const BankInstance& instance,
                                              std::mt19937_64& rng) const;
+  std::vector<std::vector<std::vector<int>>> view_partners() const;
+  int second_view(int instance, int first, std::mt19937_64& rng) const;
 
   const FrameBank& bank_;
   BankPairSettings settings_;
   std::vector<int> instances_;
+  // [instance][view]: the views a pair may take second, when max_view_change limits them.
+  std::vector<std::vector<std::vector<int>>> partners_;
 };
 
 }  // namespace sixpack::data

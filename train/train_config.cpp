@@ -51,6 +51,9 @@ core::ConfigSchema make_schema() {
   s.add_double("data.background_swap", 0, 0, 1,
                "bank pairs: share of frames whose background (colour and depth) is swapped for "
                "another view's, at the instance's mean depth (the released loader: 0.85)");
+  s.add_double("data.max_view_change_deg", 180, 0, 180,
+               "bank pairs: the second view's line of sight at most this far from the first's, in "
+               "the object's frame (180: any two views, as the released loader)");
   s.add_double("data.prior_jitter", 0.02, 0, 0.5, "prior = GT + U(+-j) per axis, metres");
   s.add_double("data.prior_rotation_deg", 18, 0, 180, "prior turned by Euler U(+-a) per axis");
   s.add_double("data.look_jitter", 0.04, 0, 1,
@@ -196,6 +199,7 @@ data::BankPairSettings bank_pair_settings(const core::Config& c, const std::stri
   b.prior_jitter = pairs.prior_jitter;
   b.prior_rotation = pairs.prior_rotation;
   b.background_swap = c.get_double("data.background_swap");
+  b.max_view_change = c.get_double("data.max_view_change_deg") * std::numbers::pi / 180.0;
   return b;
 }
 

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -168,6 +169,56 @@ TEST_F(FrameBankTest, BankIsMadeCompletedAndRefusedWhenItsSettingsDiffer) {
   EXPECT_FALSE(fs::exists(dir + "/instances/" + name + "/view_0003.bin"));
 }
 
+// Mean distance from the view's masked readings, back-projected through the crop's intrinsics and
+// taken to the object frame by camera_from_object, to the nearest surface sample.
+double mean_surface_distance(const BankView& view, const core::Intrinsics& k,
+                             const core::Pose& camera_from_object,
+                             const std::vector<Eigen::Vector3f>& surface) {
+  const core::Pose to_object = camera_from_object.inverse();
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < view.depth.rows; ++y)
+    for (int x = 0; x < view.depth.cols; ++x) {
+      const uint16_t mm = view.depth.at<uint16_t>(y, x);
+      if (view.mask.at<uint8_t>(y, x) != 1 || mm == 0) continue;
+      const Eigen::Vector3f p = to_object.apply(k.back_project(x, y, mm * 1e-3)).cast<float>();
+      float best = 1e9f;
+      for (const Eigen::Vector3f& q : surface) best = std::min(best, (p - q).squaredNorm());
+      sum += std::sqrt(best);
+      ++n;
+    }
+  return n > 0 ? sum / n : 1e9;
+}
+
+// The view's depth, mask, crop and pose agree: the masked readings lie on the instance's surface
+// at the stored pose, and fit it worse at the pose tilted 0.2 rad about the object's x or z axis
+// (not about y, the mug's axis, which a view without the handle cannot tell).
+TEST_F(FrameBankTest, MaskedReadingsFitTheInstanceSurfaceBestAtTheStoredPose) {
+  BankSettings s = tiny_settings();
+  s.intrinsics = core::scaled_intrinsics(core::Intrinsics{}, 320, 240);
+  s.surface_samples = 3000;
+  make_bank(s, path("bank"), 2);
+  const FrameBank bank(path("bank"));
+  for (int i = 0; i < static_cast<int>(bank.instances().size()); ++i) {
+    const BankInstance& instance = bank.instances()[static_cast<size_t>(i)];
+    for (int v = 0; v < bank.views(); ++v) {
+      const BankView view = bank.view(i, v);
+      const core::Intrinsics k = view.intrinsics(bank.intrinsics());
+      const double at_pose = mean_surface_distance(view, k, view.pose, instance.surface);
+      EXPECT_LT(at_pose, 0.006) << instance.name << " view " << v;
+      for (int axis : {0, 2})
+        for (double angle : {-0.2, 0.2}) {
+          Eigen::Vector3d euler = Eigen::Vector3d::Zero();
+          euler[axis] = angle;
+          core::Pose turned = view.pose;
+          turned.R = turned.R * core::Pose::from_euler(euler, {}).R;
+          EXPECT_LT(at_pose, mean_surface_distance(view, k, turned, instance.surface))
+              << instance.name << " view " << v << " axis " << axis << " angle " << angle;
+        }
+    }
+  }
+}
+
 TEST_F(FrameBankTest, FolderThatIsNotABankIsLeftAlone) {
   fs::create_directories(path("full"));
   core::write_text_atomic(path("full/notes.txt"), "mine");
@@ -178,7 +229,7 @@ TEST_F(FrameBankTest, FolderThatIsNotABankIsLeftAlone) {
             std::string::npos);
 }
 
-TEST_F(FrameBankTest, BackgroundSwapKeepsTheInstanceAndMovesTheNewBackgroundToItsDepth) {
+TEST_F(FrameBankTest, BackgroundSwapTakesOnlyTheSourcesBackgroundAndMovesItToTheInstanceDepth) {
   BankView view = some_view();
   view.depth.setTo(800);
   view.mask.setTo(0);
@@ -189,19 +240,78 @@ TEST_F(FrameBankTest, BackgroundSwapKeepsTheInstanceAndMovesTheNewBackgroundToIt
   source.depth = cv::Mat(22, 34, CV_16UC1, cv::Scalar(2000));
   source.depth(cv::Rect(0, 0, 34, 2)).setTo(0);  // a hole stays a hole
   cv::resize(source.mask, source.mask, source.crop.size(), 0, 0, cv::INTER_NEAREST);
+  source.depth.setTo(500, source.mask == 1);  // its own instance, which must not be pasted
   const BankView before{view.crop, view.rgb.clone(), view.depth.clone(), view.mask.clone(),
                         view.pose};
   swap_background(view, source);
-  const cv::Mat object = before.mask == 1;
-  EXPECT_EQ(cv::norm(view.rgb, before.rgb, cv::NORM_INF, object), 0);
-  EXPECT_EQ(cv::norm(view.depth, before.depth, cv::NORM_INF, object), 0);
-  const cv::Mat background = before.mask == 0;
-  cv::Mat expected_rgb;
+  cv::Mat source_mask, expected_rgb;
+  cv::resize(source.mask, source_mask, view.crop.size(), 0, 0, cv::INTER_NEAREST);
   cv::resize(source.rgb, expected_rgb, view.crop.size(), 0, 0, cv::INTER_LINEAR);
-  EXPECT_EQ(cv::norm(view.rgb, expected_rgb, cv::NORM_INF, background), 0);
-  const cv::Mat readings = background & view.depth > 0;
+  const cv::Mat kept = before.mask == 1 | source_mask == 1;
+  const cv::Mat replaced = before.mask == 0 & source_mask == 0;
+  ASSERT_GT(cv::countNonZero(replaced), 0);
+  ASSERT_GT(cv::countNonZero(before.mask == 0 & source_mask == 1), 0);
+  EXPECT_EQ(cv::norm(view.rgb, before.rgb, cv::NORM_INF, kept), 0);
+  EXPECT_EQ(cv::norm(view.depth, before.depth, cv::NORM_INF, kept), 0);
+  EXPECT_EQ(cv::norm(view.rgb, expected_rgb, cv::NORM_INF, replaced), 0);
+  const cv::Mat readings = replaced & view.depth > 0;
   EXPECT_NEAR(cv::mean(view.depth, readings)[0], 800, 1);
-  EXPECT_EQ(view.depth.at<uint16_t>(0, 0), 0);
+  cv::Mat source_depth;
+  cv::resize(source.depth, source_depth, view.crop.size(), 0, 0, cv::INTER_NEAREST);
+  const cv::Mat holes = replaced & source_depth == 0;
+  ASSERT_GT(cv::countNonZero(holes), 0);
+  EXPECT_EQ(cv::countNonZero(holes & view.depth > 0), 0);
+}
+
+Eigen::Vector3d line_of_sight(const core::Pose& camera_from_object) {
+  return (-camera_from_object.R.transpose() * camera_from_object.t).normalized();
+}
+
+// A limited view change pairs each view with one whose line of sight is that close, or with its
+// nearest when none is; the header's pose is the view's.
+TEST_F(FrameBankTest, LimitedViewChangePairsNearbyViews) {
+  BankSettings s = tiny_settings();
+  s.views = 8;
+  make_bank(s, path("bank"), 2);
+  const FrameBank bank(path("bank"));
+  EXPECT_EQ(bank.view_pose(0, 3).R, bank.view(0, 3).pose.R);
+  EXPECT_EQ(bank.view_pose(0, 3).t, bank.view(0, 3).pose.t);
+  BankPairSettings settings;
+  settings.frame.num_points = 32;
+  settings.frame.crop_size = 16;
+  settings.frame.anchor_grid = 3;
+  settings.max_view_change = 0.6;
+  const BankPairs pairs(bank, settings);
+  int nearby = 0;
+  for (int index = 0; index < 40; ++index) {
+    const core::TrainingPair pair = pairs.make(9, index);
+    const Eigen::Vector3d first = line_of_sight(pair.gt_pose[0]);
+    const Eigen::Vector3d second = line_of_sight(pair.gt_pose[1]);
+    // The largest cosine from the first view to another view of its instance.
+    double nearest = -1;
+    int holding = 0;
+    for (int i : bank.instances_of(Split::kTrain))
+      for (int v = 0; v < bank.views(); ++v)
+        if (bank.view_pose(i, v).t == pair.gt_pose[0].t) {
+          holding += 1;
+          for (int w = 0; w < bank.views(); ++w)
+            if (w != v) nearest = std::max(nearest, first.dot(line_of_sight(bank.view_pose(i, w))));
+        }
+    ASSERT_EQ(holding, 1) << "pair " << index;
+    const double cosine = first.dot(second);
+    EXPECT_TRUE(cosine >= std::cos(0.6) - 1e-12 || cosine >= nearest - 1e-12) << "pair " << index;
+    nearby += cosine >= std::cos(0.6);
+  }
+  EXPECT_GT(nearby, 0);
+  BankPairSettings any = settings;
+  any.max_view_change = std::numbers::pi;
+  const BankPairs any_pairs(bank, any);
+  double widest = 1;
+  for (int index = 0; index < 40; ++index) {
+    const core::TrainingPair pair = any_pairs.make(9, index);
+    widest = std::min(widest, line_of_sight(pair.gt_pose[0]).dot(line_of_sight(pair.gt_pose[1])));
+  }
+  EXPECT_LT(widest, std::cos(0.6));  // so the limit above was not met by chance
 }
 
 TEST_F(FrameBankTest, PairsAreAPureFunctionOfSeedAndIndex) {
