@@ -1,8 +1,10 @@
-# 6-PACK for 'camera' on the released loader's recipe: pairs of two independent views of one
-# instance from a frame bank (200 training instances x 50 views at 640x480), each frame's search
-# cube perturbed by Euler U(+-18 deg) and U(+-5 cm), 85 % of backgrounds swapped, 3 mm point
-# noise; depth through the structured-light sensor model (the REAL275 camera's family); the loss
-# weights and network of configs/camera.yaml. Hours of CPU: train it in sittings with --resume.
+# 6-PACK for 'camera' from a frame bank: pairs of two independent views of one instance, as the
+# released loader forms them (200 training instances x 50 views at 640x480), each frame's search
+# cube perturbed by Euler U(+-18 deg) and U(+-2 cm), 3 mm point noise; depth through the
+# structured-light sensor model (the REAL275 camera's family); the loss weights and network of
+# configs/camera.yaml. The released loader's U(+-5 cm) and 85 % background swap are off: from
+# random weights neither learned rotation at this budget (docs/experiments.md). Hours of CPU:
+# train it in sittings with --resume.
 #   sixpack data bank configs/camera_bank.yaml --out datasets/bank_camera_sl
 #   sixpack train configs/camera_bank.yaml
 seed: 1
@@ -20,9 +22,9 @@ data:
   image:
     width: 640
     height: 480
-  prior_jitter: 0.05
+  prior_jitter: 0.02
   prior_rotation_deg: 18
-  background_swap: 0.85
+  background_swap: 0
 bank:
   views: 50
 model:
