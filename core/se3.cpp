@@ -80,6 +80,12 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
+void check_rotation(const Eigen::Matrix3d& m, const std::string& what) {
+  const double defect = (m.transpose() * m - Eigen::Matrix3d::Identity()).norm();
+  check(defect < 1e-3 && m.determinant() > 0,
+        "{}: not a rotation (|R^T R - I| = {:.3g}, det R = {:.3g})", what, defect, m.determinant());
+}
+
 Pose parse_pose(const std::string& text, const std::string& what) {
   std::string cleaned = text;
   std::replace_if(
@@ -94,18 +100,15 @@ Pose parse_pose(const std::string& text, const std::string& what) {
     p.t(r) = v.size() == 16 ? v[r * row + 3] : v[9 + r];
   }
   for (double x : v) check(std::isfinite(x), "{}: pose has a non-finite value", what);
-  const double orth = (p.R.transpose() * p.R - Eigen::Matrix3d::Identity()).norm();
-  check(orth < 1e-3 && p.R.determinant() > 0,
-        "{}: pose rotation is not a rotation (|R^T R - I| = {:.3g})", what, orth);
+  check_rotation(p.R, fmt::format("{}: pose rotation", what));
   p.R = nearest_rotation(p.R);
   return p;
 }
 
 std::string format_pose(const Pose& pose) {
-  return fmt::format(
-      "{:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} {:.9g} | {:.9g} {:.9g} {:.9g}",
-      pose.R(0, 0), pose.R(0, 1), pose.R(0, 2), pose.R(1, 0), pose.R(1, 1), pose.R(1, 2),
-      pose.R(2, 0), pose.R(2, 1), pose.R(2, 2), pose.t(0), pose.t(1), pose.t(2));
+  return fmt::format("{} {} {} {} {} {} {} {} {} | {} {} {}", pose.R(0, 0), pose.R(0, 1),
+                     pose.R(0, 2), pose.R(1, 0), pose.R(1, 1), pose.R(1, 2), pose.R(2, 0),
+                     pose.R(2, 1), pose.R(2, 2), pose.t(0), pose.t(1), pose.t(2));
 }
 
 }  // namespace sixpack::core

@@ -33,10 +33,15 @@ Eigen::Matrix3d without_twist(const Eigen::Matrix3d& r, const Eigen::Vector3d& a
 // Projects any 3x3 matrix onto SO(3) (nearest rotation in the Frobenius norm).
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 
+// An Error "WHAT: not a rotation (...)" unless m is one up to the rounding of written numbers:
+// |m^T m - I| (Frobenius) below 1e-3 and det(m) > 0.
+void check_rotation(const Eigen::Matrix3d& m, const std::string& what);
+
 // Parses a pose written as 16 numbers (row-major 4x4) or 12 numbers "r00 r01 r02 r10 ... r22 | tx
 // ty tz" (the '|' is optional). `what` names the source in errors.
 Pose parse_pose(const std::string& text, const std::string& what);
-// Formats as 12 numbers "R (row-major) | t", the inverse of parse_pose.
+// Formats as 12 numbers "R (row-major) | t", the inverse of parse_pose: each number in the shortest
+// form that reads back as the same double (parse_pose then projects R onto SO(3)).
 std::string format_pose(const Pose& pose);
 
 }  // namespace sixpack::core
