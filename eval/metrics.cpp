@@ -82,10 +82,13 @@ double box_iou(const core::Pose& predicted, const core::Pose& gt, const Eigen::V
   return best;
 }
 
+bool usable_pose(const std::optional<core::Pose>& predicted) {
+  return predicted && predicted->R.allFinite() && predicted->t.allFinite();
+}
+
 FrameMetrics evaluate_frame(const FrameResult& frame) {
-  const bool usable =
-      frame.predicted && frame.predicted->R.allFinite() && frame.predicted->t.allFinite();
-  if (!usable) return {.lost = true, .rotation_deg = kNaN, .translation_cm = kNaN};
+  if (!usable_pose(frame.predicted))
+    return {.lost = true, .rotation_deg = kNaN, .translation_cm = kNaN};
   const core::Pose& p = *frame.predicted;
   return {.lost = false,
           .rotation_deg = rotation_error_deg(p, frame.gt, frame.symmetric),

@@ -44,6 +44,9 @@ struct FrameMetrics {
   bool iou25() const { return iou > 0.25; }
 };
 
+// Whether `predicted` is scored as a pose: given, with finite entries (else the frame is lost).
+bool usable_pose(const std::optional<core::Pose>& predicted);
+
 FrameMetrics evaluate_frame(const FrameResult& frame);
 
 struct Summary {
