@@ -7,6 +7,7 @@
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -19,6 +20,8 @@
 #include "eval/eval_config.h"
 #include "eval/icp_baseline.h"
 #include "eval/model_loader.h"
+#include "eval/pose_file.h"
+#include "eval/scoring.h"
 #include "eval/tracker.h"
 
 namespace sixpack::eval {
@@ -169,13 +172,11 @@ struct Track {
   size_t run = 0;
   int instance = 0;  // index into the reader's instances
   std::string category;
-  bool symmetric = false;
   std::unique_ptr<MethodTracker> tracker;
   std::vector<bool> kept;
   bool started = false;
-  MetricAccumulator metrics;
+  TrackPoses poses;  // of the kept frames
   double seconds = 0;
-  int64_t frames = 0;
 };
 
 uint64_t mix(uint64_t a, uint64_t b) {
@@ -243,6 +244,13 @@ std::string draw_sample(const data::SequenceFrame& frame, const Track& track,
       fmt::format("frames/{}_scene{}_frame{:04d}.png", track.category, scene, frame.index);
   core::write_bytes_atomic(out_dir + "/" + name, png);
   return name;
+}
+
+void write_poses(const std::string& out_dir, const std::string& method, size_t scene,
+                 const data::InstanceInfo& instance, const TrackPoses& poses) {
+  const std::string name = pose_file_name(static_cast<int>(scene) + 1, instance.instance_id);
+  core::write_text_atomic(out_dir + "/poses/" + method_folder(method) + "/" + name,
+                          format_poses(poses));
 }
 
 std::map<std::string, LoadedModel> load_models(const core::Config& c, const std::string& prefix,
@@ -461,7 +469,6 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         t.run = r;
         t.instance = static_cast<int>(i);
         t.category = category.name;
-        t.symmetric = category.symmetric;
         if (spec.models == nullptr) {
           t.tracker = std::make_unique<IcpMethod>(icp, icp_points, reader.intrinsics(), track_seed,
                                                   spec.object_points ? info.instance_id : 0);
@@ -482,13 +489,10 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
     std::map<std::string, int> drawn;
     std::vector<TrackResult> step(tracks.size());
-    std::vector<int64_t> start_pixels(reader.instances().size());  // every track starts at frame 0
+    std::vector<int64_t> start_pixels;  // every track starts at frame 0
     for (int f = 0; f < n; ++f) {
       const data::SequenceFrame frame = reader.frame(f);
-      if (f == 0) {
-        for (size_t i = 0; i < start_pixels.size(); ++i)
-          start_pixels[i] = cv::countNonZero(frame.mask == reader.instances()[i].instance_id);
-      }
+      if (f == 0) start_pixels = visible_pixels(frame, reader.instances());
       // Tracks are independent, so they run on `threads` threads; each result depends on its
       // own track alone, whatever the schedule.
       parallel_for(tracks.size(), threads, [&](size_t i) {
@@ -503,7 +507,6 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
                                                    mix(t.spec->noise_seed, s * 1000 + t.instance)),
                                         gt.extents);
         t.seconds += std::chrono::duration<double>(Clock::now() - start).count();
-        ++t.frames;
         t.started = true;
       });
       for (size_t i = 0; i < tracks.size(); ++i) {
@@ -511,12 +514,7 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
         if (!t.kept[static_cast<size_t>(f)]) continue;
         const auto& gt = frame.instances[static_cast<size_t>(t.instance)];
         const TrackResult& r = step[i];
-        FrameResult fr;
-        if (!r.lost) fr.predicted = r.pose;
-        fr.gt = gt.pose;
-        fr.extents = gt.extents;
-        fr.symmetric = t.symmetric;
-        t.metrics.add(fr);
+        t.poses.push_back({f, r.lost ? std::nullopt : std::optional(r.pose)});
         const int every = samples_per_category > 0 ? std::max(1, n / samples_per_category) : 0;
         if (t.spec->draw && every > 0 && s == 0 && f % every == every / 2 &&
             drawn[t.category] < samples_per_category) {
@@ -529,13 +527,12 @@ EvalResults evaluate(const core::Config& c, const std::string& out_dir,
     }
     for (auto& t : tracks) {
       MethodResult& m = methods[t.run];
-      m.by_category[t.category].merge(t.metrics);
-      m.tracks.push_back({static_cast<int>(s) + 1, reader.instances()[t.instance].instance_id,
-                          t.category, t.metrics.summary(),
-                          t.metrics.sequences().empty() ? 0 : held_frames(t.metrics.sequences()[0]),
-                          start_pixels[static_cast<size_t>(t.instance)]});
+      const auto instance = static_cast<size_t>(t.instance);
+      add_track(m, reader, static_cast<int>(s) + 1, instance, t.poses, start_pixels[instance]);
       m.seconds += t.seconds;
-      m.frames += t.frames;
+      // A pose file lists every frame; the dropped-frames run never saw some of them.
+      if (t.spec->group != Group::kDropped)
+        write_poses(out_dir, m.name, s, reader.instances()[instance], t.poses);
     }
   }
   for (size_t r = 0; r < specs.size(); ++r) {

@@ -60,6 +60,9 @@ struct EvalResults {
   int sequences = 0;
   double drop_fraction = 0;
   BootstrapOptions intervals;  // resamples 0: the report gives no intervals
+  // Scored from pose files (`sixpack score`): nothing was tracked or timed, so the report has no
+  // robustness or speed sections.
+  bool from_pose_files = false;
 
   // The categories' timed-alone frames and seconds summed.
   MethodResult solo() const;
@@ -67,7 +70,9 @@ struct EvalResults {
 
 using ProgressFn = std::function<void(int64_t done, int64_t total)>;
 
-// Runs the evaluation described by `config` (eval/eval_config.h); sample images go to out_dir.
+// Runs the evaluation described by `config` (eval/eval_config.h); sample images and every track's
+// poses (poses/<method folder>/scene_<n>_<instance id>.txt, eval/pose_file.h) go to out_dir, but
+// for the dropped-frames run's, which has no pose for the frames it never saw.
 EvalResults evaluate(const core::Config& config, const std::string& out_dir,
                      const ProgressFn& progress = {});
 

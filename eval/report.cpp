@@ -8,6 +8,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <tuple>
 #include <utility>
 
 #include "core/io.h"
@@ -197,12 +198,14 @@ std::pair<std::string, nlohmann::json> intervals_section(const EvalResults& r) {
   return {s + "\n", j};
 }
 
-nlohmann::json method_json(const MethodResult& m) {
-  nlohmann::json j = {{"name", m.name},
-                      {"frames", m.frames},
-                      {"seconds", m.seconds},
-                      {"frames_per_second", m.frames_per_second()},
-                      {"overall", m.overall().summary().to_json()}};
+// `timed`: with the seconds spent tracking (not for poses read from files).
+nlohmann::json method_json(const MethodResult& m, bool timed) {
+  nlohmann::json j = {
+      {"name", m.name}, {"frames", m.frames}, {"overall", m.overall().summary().to_json()}};
+  if (timed) {
+    j["seconds"] = m.seconds;
+    j["frames_per_second"] = m.frames_per_second();
+  }
   for (const auto& [category, acc] : m.by_category)
     j["categories"][category] = acc.summary().to_json();
   for (const auto& t : m.tracks) {
@@ -326,9 +329,16 @@ std::string solo_speed_line(const EvalResults& r) {
       fmt::join(categories, ", "));
 }
 
-}  // namespace
+// The speed of each method with the tracks sharing the cores, and of ours alone.
+std::string speed_section(const EvalResults& r) {
+  std::string md = "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
+  for (const auto& m : r.methods)
+    md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
+  return md + solo_speed_line(r) + "\n";
+}
 
-void write_report(const EvalResults& r, const std::string& out_dir, const std::string& context) {
+std::string report_markdown(const EvalResults& r, const std::string& context,
+                            const std::string& intervals) {
   std::string md = "# sixpack evaluation report\n\n" + context + "\n\n";
   md += fmt::format("{} held-out sequences; categories: {}.\n\n", r.sequences,
                     fmt::join(r.categories, ", "));
@@ -337,20 +347,10 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
       "## Table I: tracking accuracy\n\nR_err / T_err are means over frames with IoU > 25 % (the "
       "benchmark's rule); the 'all' rows average every frame with a pose. Lost frames count as "
       "failures in 5°5cm and IoU25.\n\n";
-  md += main_table(r) + "\n";
-  nlohmann::json intervals;
-  if (r.intervals.resamples > 0) {
-    auto [section, json] = intervals_section(r);
-    md += section;
-    intervals = std::move(json);
-  }
+  md += main_table(r) + "\n" + intervals;
   md += "## Stability (Fig. 5)\n\n![stability](stability.svg)\n\n";
-  md += robustness_section(r);
-  md += "## Speed\n\n| method | frames/s (per object, end to end) |\n|---|---|\n";
-  for (const auto& m : r.methods)
-    md += fmt::format("| {} | {:.1f} |\n", m.name, m.frames_per_second());
-  md += solo_speed_line(r);
-  md += "\n" + tracks_section(r);
+  if (!r.from_pose_files) md += robustness_section(r) + speed_section(r);
+  md += tracks_section(r);
   if (!r.samples.empty()) {
     md += "## Sample frames (green: GT box, red: ours, yellow: keypoints)\n\n";
     for (const auto& sample : r.samples)
@@ -361,31 +361,55 @@ void write_report(const EvalResults& r, const std::string& out_dir, const std::s
     md += "## Notes\n\n";
     for (const auto& n : r.notes) md += "- " + n + "\n";
   }
+  return md;
+}
+
+nlohmann::json speed_alone_json(const EvalResults& r) {
+  const MethodResult solo = r.solo();
+  nlohmann::json j = {{"threads", r.solo_threads},
+                      {"repeats", r.solo_repeats},
+                      {"frames", solo.frames},
+                      {"seconds", solo.seconds},
+                      {"frames_per_second", solo.frames_per_second()}};
+  for (const MethodResult& m : r.solo_categories) {
+    j["categories"][m.name] = {
+        {"frames", m.frames}, {"seconds", m.seconds}, {"frames_per_second", m.frames_per_second()}};
+  }
+  return j;
+}
+
+nlohmann::json report_json(const EvalResults& r, const std::string& context,
+                           nlohmann::json intervals) {
   nlohmann::json j = {{"context", context},         {"sequences", r.sequences},
                       {"categories", r.categories}, {"notes", r.notes},
                       {"tracker", r.tracker},       {"drop_fraction", r.drop_fraction}};
-  for (const auto& m : r.methods) j["methods"].push_back(method_json(m));
-  for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m));
+  const bool timed = !r.from_pose_files;
+  for (const auto& m : r.methods) j["methods"].push_back(method_json(m, timed));
+  for (const auto& m : r.init_seeds) j["robustness"]["init_seeds"].push_back(method_json(m, timed));
   for (const auto& m : r.dropped_frames)
-    j["robustness"]["dropped_frames"].push_back(method_json(m));
+    j["robustness"]["dropped_frames"].push_back(method_json(m, timed));
   if (!intervals.is_null()) j["intervals"] = std::move(intervals);
-  if (const MethodResult solo = r.solo(); solo.frames > 0) {
-    j["speed_alone"] = {{"threads", r.solo_threads},
-                        {"repeats", r.solo_repeats},
-                        {"frames", solo.frames},
-                        {"seconds", solo.seconds},
-                        {"frames_per_second", solo.frames_per_second()}};
-    for (const MethodResult& m : r.solo_categories) {
-      j["speed_alone"]["categories"][m.name] = {{"frames", m.frames},
-                                                {"seconds", m.seconds},
-                                                {"frames_per_second", m.frames_per_second()}};
-    }
-  }
+  if (r.solo().frames > 0) j["speed_alone"] = speed_alone_json(r);
   for (const auto& s : r.samples)
     j["samples"].push_back({{"category", s.category}, {"path", s.path}});
-  core::write_text_atomic(out_dir + "/stability.svg", stability_svg(r));
-  core::write_text_atomic(out_dir + "/report.json", j.dump(2) + "\n");
-  core::write_text_atomic(out_dir + "/report.md", md);
+  return j;
+}
+
+}  // namespace
+
+ReportText format_report(const EvalResults& r, const std::string& context) {
+  std::string intervals_md;
+  nlohmann::json intervals;
+  if (r.intervals.resamples > 0) std::tie(intervals_md, intervals) = intervals_section(r);
+  return {report_markdown(r, context, intervals_md),
+          report_json(r, context, std::move(intervals)).dump(2) + "\n", stability_svg(r)};
+}
+
+void write_report(const EvalResults& r, const std::string& out_dir, const std::string& context) {
+  const ReportText report = format_report(r, context);
+  core::write_text_atomic(out_dir + "/stability.svg", report.stability_svg);
+  core::write_text_atomic(out_dir + "/report.json", report.json);
+  core::write_text_atomic(out_dir + "/report.md", report.markdown);
 }
 
 }  // namespace sixpack::eval

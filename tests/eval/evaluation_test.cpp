@@ -1,18 +1,25 @@
 // `sixpack eval` end to end on a tiny generated benchmark with a briefly trained smoke model: every
 // method tracks every frame, each track knows how much of its object the first frame showed, ours
-// is also timed alone, and the numbers do not depend on how many threads track.
+// is also timed alone, the numbers do not depend on how many threads track, and the poses it
+// writes score to its report's figures to the last digit.
 #include "eval/evaluation.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <set>
 
 #include "autograd/product_threads.h"
+#include "core/io.h"
 #include "data/categories.h"
 #include "data/sequence_reader.h"
 #include "eval/eval_config.h"
+#include "eval/pose_file.h"
+#include "eval/report.h"
+#include "eval/scoring.h"
 #include "train/train_config.h"
 #include "train/trainer.h"
 
@@ -110,6 +117,48 @@ TEST_F(EvaluationTest, ThreadsDoNotChangeTheNumbers) {
     EXPECT_DOUBLE_EQ(a.translation_cm_all, b.translation_cm_all) << one.methods[i].name;
     EXPECT_EQ(a.lost, b.lost) << one.methods[i].name;
   }
+}
+
+// The accuracy figures of a method in report.json: all but its timing.
+void expect_same_scores(const nlohmann::json& scored, const nlohmann::json& evaluated) {
+  ASSERT_FALSE(evaluated.at("tracks").empty());
+  for (const char* key : {"name", "frames", "overall", "categories", "tracks"})
+    EXPECT_EQ(scored.at(key), evaluated.at(key)) << evaluated.at("name") << ": " << key;
+}
+
+TEST_F(EvaluationTest, ItsPosesScoreToItsReportToTheLastDigit) {
+  const EvalResults r = run(1);
+  const std::string out = root + "/report_1";
+  write_report(r, out, "evaluated");
+  // Every method's poses but the dropped-frames run's, which has none for the dropped frames.
+  std::set<std::string> folders, expected;
+  for (const auto& entry : fs::directory_iterator(out + "/poses"))
+    folders.insert(entry.path().filename().string());
+  for (const auto* group : {&r.methods, &r.init_seeds}) {
+    for (const auto& m : *group) expected.insert(method_folder(m.name));
+  }
+  EXPECT_EQ(folders, expected);
+
+  const auto score = [&](const std::vector<MethodResult>& methods) {
+    ScoreRequest request;
+    request.sequences = root + "/sequences";
+    request.intervals = r.intervals;
+    for (const auto& m : methods) {
+      request.pose_dirs.push_back(out + "/poses/" + method_folder(m.name));
+      request.methods.push_back(m.name);
+    }
+    return nlohmann::json::parse(format_report(score_pose_files(request), "scored").json);
+  };
+  const auto evaluated = nlohmann::json::parse(core::read_text(out + "/report.json"));
+  const auto scored = score(r.methods);
+  EXPECT_EQ(scored.at("sequences"), evaluated.at("sequences"));
+  EXPECT_EQ(scored.at("categories"), evaluated.at("categories"));
+  EXPECT_EQ(scored.at("intervals"), evaluated.at("intervals"));
+  ASSERT_EQ(scored.at("methods").size(), r.methods.size());
+  for (size_t i = 0; i < r.methods.size(); ++i)
+    expect_same_scores(scored.at("methods").at(i), evaluated.at("methods").at(i));
+  expect_same_scores(score(r.init_seeds).at("methods").at(0),
+                     evaluated.at("robustness").at("init_seeds").at(0));
 }
 
 }  // namespace
