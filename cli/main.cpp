@@ -1,11 +1,13 @@
 // sixpack: the command-line entry point. Subcommands parse arguments, load and validate configs
 // (a config error exits 2 before any work), and call the libraries.
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "autograd/product_threads.h"
 #include "core/allocator.h"
@@ -24,7 +26,9 @@
 #include "eval/eval_config.h"
 #include "eval/evaluation.h"
 #include "eval/model_loader.h"
+#include "eval/pose_file.h"
 #include "eval/report.h"
+#include "eval/scoring.h"
 #include "eval/tracker.h"
 #include "render/frame_io.h"
 #include "render/renderer.h"
@@ -95,6 +99,25 @@ int run_eval(const std::string& path, const std::vector<std::string>& overrides)
   eval::write_report(
       results, out,
       fmt::format("Config: `{}` (hash {}).", path.empty() ? "defaults" : path, config.hash()));
+  fmt::print("report: {}/report.md\nposes: {}/poses/\n", out, out);
+  return 0;
+}
+
+// The report of the pose files, to `out` or, without one, report.md to stdout. Everything is read
+// and scored before the first file is written, so a bad pose file leaves no folder behind.
+int run_score(const eval::ScoreRequest& request, const std::string& out) {
+  const eval::EvalResults results = eval::score_pose_files(request);
+  std::vector<std::string> scored;
+  for (size_t i = 0; i < results.methods.size(); ++i)
+    scored.push_back(
+        fmt::format("\"{}\" from `{}`", results.methods[i].name, request.pose_dirs[i]));
+  const std::string context = fmt::format("Pose files scored by `sixpack score` on `{}`: {}.",
+                                          request.sequences, fmt::join(scored, ", "));
+  if (out.empty()) {
+    fmt::print("{}", eval::format_report(results, context).markdown);
+    return 0;
+  }
+  eval::write_report(results, out, context);
   fmt::print("report: {}/report.md\n", out);
   return 0;
 }
@@ -222,14 +245,14 @@ std::pair<core::Pose, Eigen::Vector3d> annotated_start(const data::SequenceReade
           request.extents.empty() ? gt.extents : parse_extents(request.extents)};
 }
 
-// One pose line per frame of `reader` (a SequenceReader or an RgbdReader); the time inside the
-// tracker (reading excluded) goes to `seconds`.
+// The pose file (eval/pose_file.h) of every frame of `reader` (a SequenceReader or an
+// RgbdReader); the time inside the tracker (reading excluded) goes to `seconds`.
 template <typename Reader>
 std::string track_poses(const Reader& reader, const eval::LoadedModel& model,
                         const eval::TrackerOptions& options, const core::Pose& start,
                         const Eigen::Vector3d& extents, double& seconds) {
   eval::KeypointTracker tracker(*model.net, model.settings, reader.intrinsics(), options, 1);
-  std::string lines;
+  eval::TrackPoses poses;
   ProgressBar bar("track");
   for (int f = 0; f < reader.size(); ++f) {
     const auto frame = reader.frame(f);
@@ -237,10 +260,10 @@ std::string track_poses(const Reader& reader, const eval::LoadedModel& model,
     const auto r = f == 0 ? tracker.init(frame.rgb, frame.depth, start, extents)
                           : tracker.track(frame.rgb, frame.depth);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    lines += core::format_pose(r.pose) + (r.lost ? "  # lost\n" : "\n");
+    poses.push_back({f, r.lost ? std::nullopt : std::optional(r.pose)});
     bar(f + 1, reader.size());
   }
-  return lines;
+  return eval::format_poses(poses);
 }
 
 int run_track(const TrackRequest& request, eval::TrackerOptions options) {
@@ -391,6 +414,42 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->check(CLI::Range(0.5, 0.999))
       ->capture_default_str();
 
+  eval::ScoreRequest score_request;
+  std::string score_out;
+  auto* score_cmd = app.add_subcommand(
+      "score",
+      "score any tracker's pose files against the sequences' GT: the report of `sixpack eval`");
+  score_cmd->add_option("--sequences", score_request.sequences, "folder of NOCS-layout scenes")
+      ->required();
+  score_cmd
+      ->add_option("--poses", score_request.pose_dirs,
+                   "one method's folder of pose files, scene_<n>_<instance id>.txt (as an "
+                   "evaluation's poses/<method>/); several: side by side")
+      ->required();
+  score_cmd->add_option("--method", score_request.methods,
+                        "each --poses folder's name in the report, in order (default: the "
+                        "folder's name)");
+  score_cmd->add_option("--out", score_out,
+                        "folder for report.md, report.json, stability.svg (default: report.md to "
+                        "stdout)");
+  score_cmd
+      ->add_option("--frames", score_request.max_frames,
+                   "the first N frames of each scene, as eval's sequences.max_frames (0: all)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  score_cmd
+      ->add_option("--resamples", score_request.intervals.resamples,
+                   "bootstrap resamples (0: no intervals), as eval's report.resamples")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  score_cmd
+      ->add_option("--confidence", score_request.intervals.level,
+                   "interval level, as eval's report.confidence")
+      ->check(CLI::Range(0.5, 0.999))
+      ->capture_default_str();
+  score_cmd->add_option("--seed", score_request.intervals.seed, "bootstrap seed, as eval's seed")
+      ->capture_default_str();
+
   auto* track_cmd =
       app.add_subcommand("track", "track one instance of a sequence, one pose per frame");
   TrackRequest track_request;
@@ -411,7 +470,9 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       "initial pose, camera from object: 12 numbers 'R | t' or 16 (4x4); default: GT of frame 0");
   track_cmd->add_option("--extents", track_request.extents,
                         "the object's box 'x y z' in metres; default: GT of frame 0");
-  track_cmd->add_option("--out", track_request.out, "pose file (default: stdout)");
+  track_cmd->add_option("--out", track_request.out,
+                        "pose file, one line per frame (the format of `sixpack score`; default: "
+                        "stdout)");
   eval::TrackerOptions track_options;
   track_cmd->add_flag("--no-temporal", no_temporal, "previous pose as prior");
   track_cmd
@@ -509,6 +570,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       return run_train(config_path, overrides, resume, print_config, quiet, train_threads);
     }
     if (*eval_cmd) return run_eval(config_path, overrides);
+    if (*score_cmd) return run_score(score_request, score_out);
     if (*compare_cmd) {
       const auto comparison =
           eval::compare_reports(base_report, method, new_report,

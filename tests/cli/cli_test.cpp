@@ -1,11 +1,13 @@
 // The sixpack command as a user meets it: bad configs exit 2 with a message naming the file, line
-// and key, and write nothing; `track` reads a NOCS-layout scene or a plain RGB-D recording.
+// and key, and write nothing; `track` reads a NOCS-layout scene or a plain RGB-D recording, and
+// `score` scores pose files, its own or written by hand, against the scene's GT.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -210,6 +212,70 @@ TEST_F(TrackTest, NocsSceneNamesAnInstanceOfAnotherCategory) {
                               "the mug category"),
             std::string::npos)
       << named.output;
+}
+
+// Pose files of the recorded cube (TrackTest::record): its GT, and the GT turned by 6° about x.
+class ScoreTest : public TrackTest {
+ protected:
+  void write_poses(const std::string& folder, double degrees, int frames = kFrames) {
+    const double c = std::cos(degrees * M_PI / 180), s = std::sin(degrees * M_PI / 180);
+    std::string lines = "# frame, R row-major | t\n";
+    for (int i = 0; i < frames; ++i)
+      lines += fmt::format("{} 1 0 0 0 {} {} 0 {} {} | {} 0 4\n", i, c, -s, s, c, 0.01 * i);
+    write(folder + "/scene_1_1.txt", lines);
+  }
+  Outcome score(const std::string& args) {
+    return run("score --sequences " + dir.string() + " --resamples 50 " + args);
+  }
+};
+
+TEST_F(ScoreTest, GtScoresFullMarksAndGtTurnedSixDegreesNone) {
+  record(true);
+  write_poses("gt", 0);
+  write_poses("turned", 6);
+  const Outcome o =
+      score("--poses " + path("gt") + " --poses " + path("turned") + " --out " + path("report"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const std::string md = sixpack::core::read_text(path("report/report.md"));
+  EXPECT_NE(md.find("| category | metric | gt | turned |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mug | 5°5cm (%) | 100.0 | 0.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mug | R_err all (°) | 0.0 | 6.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 1 | mug | "), std::string::npos) << md;  // the track's row
+  EXPECT_EQ(md.find("## Speed"), std::string::npos) << md;      // nothing was timed
+  // The report pairs up with `sixpack compare`, track by track.
+  const Outcome compared =
+      run("compare " + path("report") + " " + path("report") + " --method gt --new-method turned");
+  ASSERT_EQ(compared.exit_code, 0) << compared.output;
+  EXPECT_NE(compared.output.find("| mug | 5°5cm | 1 | 100.0 | 0.0 | -100.0"), std::string::npos)
+      << compared.output;
+  // Without --out, report.md goes to stdout.
+  const Outcome printed = score("--poses " + path("gt") + " --method mine");
+  ASSERT_EQ(printed.exit_code, 0) << printed.output;
+  EXPECT_NE(printed.output.find("| category | metric | mine |"), std::string::npos)
+      << printed.output;
+}
+
+TEST_F(ScoreTest, ABadPoseFileIsNamedWithItsLineAndNothingIsWritten) {
+  record(true);
+  write_poses("gt", 0);
+  write_poses("short", 0, kFrames - 1);
+  const Outcome o =
+      score("--poses " + path("gt") + " --poses " + path("short") + " --out " + path("report"));
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find(path("short/scene_1_1.txt") +
+                          ":3: the file ends at frame 1, but the sequence has 3 frames (0..2)"),
+            std::string::npos)
+      << o.output;
+  EXPECT_FALSE(fs::exists(path("report")));
+}
+
+TEST_F(ScoreTest, WhatTrackWritesScores) {
+  record(true);
+  const Outcome tracked = track("--out " + path("poses/scene_1_1.txt"));
+  ASSERT_EQ(tracked.exit_code, 0) << tracked.output;
+  const Outcome o = score("--poses " + path("poses"));
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("| mug | 5°5cm (%) | "), std::string::npos) << o.output;
 }
 
 }  // namespace
