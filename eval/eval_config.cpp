@@ -64,6 +64,9 @@ core::ConfigSchema make_schema() {
   s.add_bool("tracker.candidate_search", tracker.candidate_search,
              "released code's 27 translation candidates");
   s.add_int("tracker.init_rounds", tracker.init_rounds, 1, 100, "T of the initial refinement");
+  s.add_bool("tracker.init_centre_every_round", tracker.init_centre_every_round,
+             "the first frame's refinement takes the centre anchor's keypoints in every round (the "
+             "released tracker), not in the first only");
   s.add_double("tracker.max_step_translation", tracker.max_step_translation, 0, 10,
                "ours: a frame-to-frame move of the centre beyond this (metres) is a keypoint "
                "failure: the pose keeps the prediction (0: no gate)");
@@ -130,6 +133,7 @@ TrackerOptions tracker_options(const core::Config& c) {
   o.max_step_translation = c.get_double("tracker.max_step_translation");
   o.max_step_rotation = c.get_double("tracker.max_step_rotation");
   o.init_rounds = static_cast<int>(c.get_int("tracker.init_rounds"));
+  o.init_centre_every_round = c.get_bool("tracker.init_centre_every_round");
   o.measurement_gain = c.get_double("tracker.measurement_gain");
   o.velocity_gain = c.get_double("tracker.velocity_gain");
   o.num_points = static_cast<int>(c.get_int("tracker.num_points"));

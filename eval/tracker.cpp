@@ -47,11 +47,12 @@ std::string describe(const TrackerOptions& o) {
   return fmt::format(
       "velocity gain {} (the paper's constant velocity: 1), measurement gain {}, reference "
       "keypoints renewed after {}° of view change (0: every frame), {} points per frame ({} "
-      "sampling), T = {} refinement rounds, inter-frame steps beyond {:g} cm or {:g} rad "
+      "sampling), T = {} refinement rounds{}, inter-frame steps beyond {:g} cm or {:g} rad "
       "rejected (0: no gate){}",
       o.velocity_gain, o.measurement_gain, o.keyframe_degrees,
       o.num_points > 0 ? std::to_string(o.num_points) : "the model's",
-      o.stratified ? "systematic" : "random", o.init_rounds, o.max_step_translation * 100,
+      o.stratified ? "systematic" : "random", o.init_rounds,
+      o.init_centre_every_round ? " (centre anchor in each)" : "", o.max_step_translation * 100,
       o.max_step_rotation, o.candidate_search ? ", 27-candidate search" : "");
 }
 
@@ -157,11 +158,12 @@ Refinement refine_to_centroid(const core::Pose& start, int rounds,
 
 TrackResult KeypointTracker::acquire(const cv::Mat& rgb, const cv::Mat& depth,
                                      const core::Pose& start, bool first_frame) {
-  const Refinement refined =
-      refine_to_centroid(start, options_.init_rounds,
-                         [&](const core::Pose& prior, int round) -> std::optional<Keypoints> {
-                           return detect(rgb, depth, prior, first_frame && round == 0);
-                         });
+  const Refinement refined = refine_to_centroid(
+      start, options_.init_rounds,
+      [&](const core::Pose& prior, int round) -> std::optional<Keypoints> {
+        const bool centre = first_frame && (round == 0 || options_.init_centre_every_round);
+        return detect(rgb, depth, prior, centre);
+      });
   need_reference_ = refined.keypoints.rows() == 0;
   if (need_reference_) return TrackResult{filter_.pose(), true, Keypoints()};
   filter_.reset(refined.pose);

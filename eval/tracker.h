@@ -67,6 +67,9 @@ struct TrackerOptions {
   // the reference is renewed. The cube's centre always follows the prediction.
   double cube_turn = 1.0;
   int init_rounds = 10;  // T of the initial refinement
+  // The first frame's refinement takes the centre anchor's keypoints in every round, as the
+  // released tracker does; off, in the first round only (later rounds the most confident's).
+  bool init_centre_every_round = false;
   // Points sampled in the search cube per frame; 0: as many as the model was trained with.
   // Pooling averages over points, so more points lower the keypoints' sampling noise.
   int num_points = 0;

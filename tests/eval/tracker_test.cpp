@@ -172,11 +172,13 @@ struct ExactDetector {
       (Keypoints(5, 3) << 0.03, 0, 0, -0.03, 0, 0, 0, 0.04, 0, 0, -0.04, 0.01, 0, 0, -0.01)
           .finished();            // centroid at the object's origin
   std::vector<core::Pose> cubes;  // every search cube it was given
+  std::vector<bool> centre;       // whether each call asked for the centre anchor's keypoints
 
   KeypointDetector as_detector() {
     return [this](const cv::Mat&, const cv::Mat&, const core::Pose& prior, const Eigen::Vector3d&,
-                  bool) -> std::optional<Keypoints> {
+                  bool centre_anchor) -> std::optional<Keypoints> {
       cubes.push_back(prior);
+      centre.push_back(centre_anchor);
       if (hidden || (prior.t - truth.t).norm() > 0.05) return std::nullopt;
       Keypoints camera = (object * truth.R.transpose()).rowwise() + (truth.t + jump).transpose();
       return camera;
@@ -193,6 +195,25 @@ TrackerOptions exact_options(bool temporal) {
 const cv::Mat& no_image() {
   static const cv::Mat kEmpty;
   return kEmpty;
+}
+
+// The first frame's refinement asks for the centre anchor in its first round only, or in every
+// round when init_centre_every_round is set; tracking after it never does.
+TEST(TrackerWithExactKeypoints, InitialRefinementTakesTheCentreAnchorAsConfigured) {
+  for (const bool every_round : {false, true}) {
+    ExactDetector detector;
+    TrackerOptions options = exact_options(false);
+    options.init_centre_every_round = every_round;
+    KeypointTracker tracker(detector.as_detector(), options);
+    core::Pose start = detector.truth;
+    start.t += Eigen::Vector3d(0.012, -0.018, 0.009);
+    ASSERT_FALSE(tracker.init(no_image(), no_image(), start, Eigen::Vector3d::Ones()).lost);
+    ASSERT_EQ(detector.centre.size(), static_cast<size_t>(options.init_rounds));
+    for (size_t call = 0; call < detector.centre.size(); ++call)
+      EXPECT_EQ(detector.centre[call], call == 0 || every_round) << "round " << call;
+    tracker.track(no_image(), no_image());
+    EXPECT_FALSE(detector.centre.back());
+  }
 }
 
 TEST(TrackerWithExactKeypoints, RecoversEveryPoseExactly) {
