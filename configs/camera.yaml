@@ -18,8 +18,8 @@ data:
     width: 320
     height: 240
 model:
-  # 32 keypoints, not the released code's 8: from random weights, the camera scored 8.6 % 5°5cm
-  # on the ten-scene validation with 8, 8.2 % with 16 and 15.6 % / 19.1 % with 32 (seeds 1, 2).
+  # 32 keypoints, not the released code's 8: from random weights 32 tracked the camera better on
+  # the validation sequences than 8 or 16 (docs/experiments.md, "Keypoints per set").
   num_keypoints: 32
 optim:
   lr: 1.0e-3

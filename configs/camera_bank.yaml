@@ -3,8 +3,8 @@
 # cube perturbed by Euler U(+-18 deg) and U(+-2 cm), 3 mm point noise; depth through the
 # structured-light sensor model (the REAL275 camera's family); the loss weights and network of
 # configs/camera.yaml. The released loader's U(+-5 cm) and 85 % background swap are off: from
-# random weights neither learned rotation at this budget (docs/experiments.md). Hours of CPU:
-# train it in sittings with --resume.
+# random weights neither learned rotation at this budget (docs/experiments.md, 2026-12-22). Hours
+# of CPU: a killed training continues with --resume.
 #   sixpack data bank configs/camera_bank.yaml --out datasets/bank_camera_sl
 #   sixpack train configs/camera_bank.yaml
 seed: 1

@@ -31,7 +31,7 @@ methods:
   icp_object_points: true
 tracker:
   # The bottle's search cube keeps the reference keypoints' axes until they are renewed: on the
-  # two ten-scene validation sets ours' 5°5cm for the bottle rose 11.6 points [+2.4, +23.0]
-  # (20 tracks); the other categories did not gain (docs/architecture.md, "search cube's axes").
+  # validation sequences that gained for the bottle only (docs/experiments.md, "The search cube's
+  # axes").
   cube_turn:
     bottle: 0

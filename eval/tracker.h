@@ -48,18 +48,18 @@ struct TrackerOptions {
   bool temporal = true;    // motion-filter prediction; off: previous pose as prior, no smoothing
   bool symmetric = false;  // the object is symmetric about its y axis (bottle, bowl, can)
   // Gains of the temporal MotionFilter; 1 and 1 are the paper's constant velocity. The last
-  // change alone is mostly keypoint noise (about 2 degrees against a true 0.8 per frame on the
-  // validation sequences), so the velocity is smoothed: 0.05 scored best there of 0.05-1.
-  // Smoothing the pose itself (measurement gain < 1) only lagged: 1 stays.
+  // change alone is mostly keypoint noise, so the velocity is smoothed; smoothing the pose itself
+  // (measurement gain < 1) only lagged (docs/experiments.md, "Temporal prediction").
   double measurement_gain = 1.0;
   double velocity_gain = 0.05;
-  // The released code's 27 translation candidates per frame. On the validation sequences it
-  // changed nothing (-0.5 points 5°5cm over camera, laptop and mug) at 27 network passes a frame.
+  // The released code's 27 translation candidates per frame: off, since it gained nothing on the
+  // validation sequences at 27 network passes a frame (docs/experiments.md, "Translation
+  // candidates").
   bool candidate_search = false;
   // The keypoints the next frame is matched against are renewed once the view has changed by
   // more than this since they were seen: 0 renews every frame (the paper's consecutive frames),
-  // 360 never (the released code's frame-0 reference), in between a keyframe chain. On the
-  // validation sequences 10 raised IoU25 by 2-3 points over 0 and left 5°5cm as it was.
+  // 360 never (the released code's frame-0 reference), in between a keyframe chain (10: chosen on
+  // the validation sequences; docs/experiments.md, "Reference keypoints").
   double keyframe_degrees = 10.0;
   // How far the search cube's axes turn from the reference's pose towards the prediction: 1 is
   // the paper's cube at the prediction; below 1 an error of the last estimate turns the cube
@@ -73,8 +73,9 @@ struct TrackerOptions {
   // Points sampled in the search cube per frame; 0: as many as the model was trained with.
   // Pooling averages over points, so more points lower the keypoints' sampling noise.
   int num_points = 0;
-  // Systematic point sampling (data::FrameSettings::stratified): on the validation sequences it
-  // raised 5°5cm from 37.1 % to 40.2 % (w/o temporal) and 39.4 % (ours), at no cost in speed.
+  // Systematic point sampling (data::FrameSettings::stratified): the points cover the object
+  // evenly, so the pooled features vary less from frame to frame; chosen on the validation
+  // sequences (docs/experiments.md, "Points per frame and their sampling").
   bool stratified = true;
   // Keypoints of the most confident anchor (the paper), or always of the cube's centre anchor
   // (the one training supervises most, since training priors are near the GT centre).

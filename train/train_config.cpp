@@ -80,9 +80,11 @@ core::ConfigSchema make_schema() {
                "weights (.safetensors) a new run starts from, e.g. to train a model longer; a "
                "model with colour may start a model.colour=false run, without its colour path "
                "(empty: random weights from seed)");
-  // The released code weighs its anchor term by 4 but sums it over the N anchors in metres; the
-  // paper's (1/N) mean in cube units is about N * scale / 4 ~ 12x smaller, so 50 restores the
-  // released code's balance between attention and keypoints.
+  // 4, the released code's anchor weight. The anchor term is the paper's (1/N) mean in the
+  // search cube's units, and with loss.units: cube the metric terms are in cube units too, so
+  // their pull against it does not shrink with the object's size. The first recipe kept the
+  // metric terms in metres and raised this weight to 50 to compensate: the attention trained but
+  // the keypoints barely did (docs/experiments.md, "Loss units and weights").
   s.add_double("loss.anc", 4, 0, 1000, "weight of the anchor loss (1/N mean, cube units)");
   s.add_double("loss.mvc", 3, 0, 1000, "weight of the multi-view consistency loss");
   s.add_double("loss.cen", 1, 0, 1000, "weight of the centroid loss");

@@ -79,8 +79,8 @@ BENCHMARK(BM_SixPackTrackWithoutColour)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Smaller RGB crops (args: crop side, threads): the published camera's and bowl's 48 pixels
-// (models/pretrained/*_crop48), and 40.
+// Smaller RGB crops (args: crop side, threads): 48 pixels (models/pretrained/*_crop48) and 40,
+// the crop of the camera and bowl the benchmark tracks with (models/pretrained/*_motion180).
 void BM_SixPackTrackCrop(benchmark::State& state) {
   models::NetConfig config;
   config.crop_size = static_cast<int>(state.range(0));
