@@ -382,6 +382,7 @@ class ConfigResolver {
       }
     }
     if (!errors_.empty()) fail("{}", fmt::join(errors_, "\n"));
+    for (size_t i = 0; i < given_.size(); ++i) config_.fields_[i].given = given_[i];
     return config_;
   }
 
@@ -621,16 +622,30 @@ struct YamlTree {
 
 }  // namespace
 
-std::string Config::to_yaml(Comments comments) const {
+namespace {
+
+std::string fields_yaml(const std::vector<ConfigField>& fields,
+                        const std::vector<Config::Added>& added, bool docs, bool given_only) {
   YamlTree root;
-  for (const auto& f : fields_) root.insert(split_path(f.path), 0, format_value(f.value), f.doc);
+  for (const auto& f : fields)
+    if (!given_only || f.given) root.insert(split_path(f.path), 0, format_value(f.value), f.doc);
   std::string out;
-  root.write(out, 0, comments == Comments::kDocs);
-  for (const auto& a : added_) out += fmt::format("+{}: {}\n", a.path, a.yaml);
+  root.write(out, 0, docs);
+  for (const auto& a : added) out += fmt::format("+{}: {}\n", a.path, a.yaml);
   return out;
 }
 
+}  // namespace
+
+std::string Config::to_yaml(Comments comments) const {
+  return fields_yaml(fields_, added_, comments == Comments::kDocs, false);
+}
+
 std::string Config::hash() const { return fnv1a_hex(to_yaml()); }
+
+std::string Config::given_hash() const {
+  return fnv1a_hex(fields_yaml(fields_, added_, false, true));
+}
 
 void Config::save(const std::string& path) const {
   write_text_atomic(path, to_yaml(Comments::kDocs));

@@ -38,6 +38,7 @@ struct ConfigField {
   size_t list_size = 0;
   std::string doc{};
   bool required = false;  // must be given by the file or an override; the default is unused
+  bool given = false;     // in a Config: the file or an override gave the value
 };
 
 class ConfigSchema {
@@ -97,6 +98,10 @@ class Config {
   std::string to_yaml(Comments comments = Comments::kNone) const;
   // 16 hex digits: FNV-1a 64 of to_yaml() without comments. Stable across runs and machines.
   std::string hash() const;
+  // The same hash over the keys the file or an override gave (and the added ones) only. A run's
+  // config.yaml lists every key its schema had, so resuming it with a schema that has gained keys
+  // (which keep the former behaviour at their defaults) gives the hash the run was made with.
+  std::string given_hash() const;
   // Writes to_yaml(kDocs) atomically (core/io.h), e.g. into the run directory.
   void save(const std::string& path) const;
 

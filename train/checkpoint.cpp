@@ -102,10 +102,11 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
                          const std::function<void(const OptimizerState&)>& restore_optimizer) {
   const core::SafetensorsFile file = core::load_safetensors(path);
   const std::string& hash = metadata(file.metadata, "config_hash", path);
-  core::check(hash == config.hash(),
+  // The keys of the run's config.yaml only: keys added to the schema since take their defaults.
+  core::check(hash == config.given_hash(),
               "{}: the checkpoint was trained with config {} but this config is {}; resume with "
               "the run's own config.yaml",
-              path, hash, config.hash());
+              path, hash, config.given_hash());
   assign_weights(file, path, params);
   OptimizerState optimizer;
   const std::string prefix = kOptimPrefix;

@@ -244,6 +244,22 @@ TEST(ConfigTest, HashIsStableAndTracksValues) {
   EXPECT_EQ(d.hash(), "cccddf0946bf27fc");
 }
 
+// A run's config.yaml read by a schema that has since gained a key hashes, over its given keys,
+// as the run's config did; a changed value still changes it.
+TEST(ConfigTest, GivenHashIgnoresKeysTheFileDoesNotName) {
+  const Config run = Config::defaults(test_schema(), {"train.lr=2e-4"});
+  ConfigSchema grown = test_schema();
+  grown.add_int("train.new_key", 7, 0, 10, "added after the run was made");
+  const std::string yaml = run.to_yaml(Config::Comments::kDocs);
+  const Config resumed = Config::parse(grown, yaml, "config.yaml");
+  EXPECT_EQ(resumed.given_hash(), run.hash());
+  EXPECT_NE(resumed.hash(), run.hash());
+  EXPECT_EQ(resumed.get_int("train.new_key"), 7);
+  EXPECT_NE(Config::parse(grown, yaml, "config.yaml", {"train.lr=3e-4"}).given_hash(), run.hash());
+  EXPECT_NE(Config::parse(grown, yaml, "config.yaml", {"train.new_key=8"}).given_hash(),
+            run.hash());
+}
+
 TEST(ConfigTest, HelpAndDocComments) {
   ConfigSchema s = test_schema();
   s.require("data.root");
