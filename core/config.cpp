@@ -4,16 +4,17 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
 #include <unordered_map>
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/limits.h"
 
 namespace sixpack::core {
 namespace {
@@ -32,22 +33,42 @@ std::optional<T> from_chars_all(std::string_view s) {
   return v;
 }
 
+bool is_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string_view without_sign(std::string_view s) {
+  if (!s.empty() && (s.front() == '-' || s.front() == '+')) s.remove_prefix(1);
+  return s;
+}
+
+// [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?, matched by hand: std::regex recurses per
+// character and overflows the stack on long input.
+bool is_core_number(std::string_view s) {
+  s = without_sign(s);
+  const size_t e = s.find_first_of("eE");
+  if (e != std::string_view::npos && !is_digits(without_sign(s.substr(e + 1)))) return false;
+  const std::string_view mantissa = s.substr(0, e);
+  const size_t dot = mantissa.find('.');
+  if (dot == std::string_view::npos) return is_digits(mantissa);
+  const std::string_view whole = mantissa.substr(0, dot), fraction = mantissa.substr(dot + 1);
+  if (whole.empty()) return is_digits(fraction);
+  return is_digits(whole) && (fraction.empty() || is_digits(fraction));
+}
+
 std::optional<int64_t> parse_int(const std::string& s) {
-  static const std::regex kInteger("[-+]?[0-9]+");
-  if (!std::regex_match(s, kInteger)) return std::nullopt;
+  if (!is_digits(without_sign(s))) return std::nullopt;
   return from_chars_all<int64_t>(s);
 }
 
 std::optional<double> parse_double(const std::string& s) {
-  static const std::regex kNumber(R"([-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?)");
-  static const std::regex kInf(R"([-+]?\.(inf|Inf|INF))");
-  static const std::regex kNan(R"(\.(nan|NaN|NAN))");
-  if (std::regex_match(s, kInf)) {
+  const std::string_view unsigned_part = without_sign(s);
+  if (unsigned_part == ".inf" || unsigned_part == ".Inf" || unsigned_part == ".INF") {
     return s[0] == '-' ? -std::numeric_limits<double>::infinity()
                        : std::numeric_limits<double>::infinity();
   }
-  if (std::regex_match(s, kNan)) return std::numeric_limits<double>::quiet_NaN();
-  if (!std::regex_match(s, kNumber)) return std::nullopt;
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") return std::numeric_limits<double>::quiet_NaN();
+  if (!is_core_number(s)) return std::nullopt;
   return from_chars_all<double>(s);
 }
 
@@ -127,6 +148,74 @@ struct ValueError {
                    YAML::Mark::null_mark()};
 }
 
+// ---- Limits (core/limits.h) --------------------------------------------------------------------
+
+// What a document may still hold with its aliases expanded.
+struct YamlBudget {
+  int64_t nodes = limits::kYamlNodes;
+  uint64_t bytes = limits::kYamlExpandedBytes;
+};
+
+// Throws ValueError naming `path` (the key above `n`) when `n` nests deeper than
+// limits::kYamlDepth, holds a scalar longer than limits::kScalarLength, or exceeds `budget` once
+// its aliases are expanded: yaml-cpp shares an aliased node, but to_flow and convert copy it at
+// every use.
+void check_limits(const YAML::Node& n, const std::string& path, int depth, YamlBudget& budget) {
+  const auto over = [&](const std::string& message) {
+    throw ValueError{path + ": " + message, n.Mark()};
+  };
+  if (--budget.nodes < 0) {
+    over(fmt::format("expected at most {} YAML nodes with aliases expanded, got more",
+                     limits::kYamlNodes));
+  }
+  if (depth > limits::kYamlDepth) {
+    over(fmt::format("expected maps and lists nested at most {} deep, got deeper",
+                     limits::kYamlDepth));
+  }
+  if (n.IsScalar()) {
+    const size_t size = n.Scalar().size();
+    if (size > limits::kScalarLength) {
+      over(fmt::format("expected a scalar of at most {} characters, got {}", limits::kScalarLength,
+                       size));
+    }
+    if (size > budget.bytes) {
+      over(fmt::format("expected at most {} characters of scalars with aliases expanded, got more",
+                       limits::kYamlExpandedBytes));
+    }
+    budget.bytes -= size;
+  }
+  for (const auto& e : n) {
+    if (!n.IsMap()) {
+      check_limits(e, path, depth + 1, budget);
+      continue;
+    }
+    check_limits(e.first, path, depth + 1, budget);
+    const std::string key = e.first.IsScalar() ? e.first.Scalar() : "?";
+    check_limits(e.second, path == "(root)" ? key : path + "." + key, depth + 1, budget);
+  }
+}
+
+// The one document of `text` (Null when empty), within the limits; `path` names it in errors.
+// Throws YAML::Exception for a syntax error and ValueError for a second document or a limit.
+YAML::Node load_document(const std::string& text, const std::string& path) {
+  const std::vector<YAML::Node> documents = YAML::LoadAll(text);
+  if (documents.size() > 1) {
+    throw ValueError{path + ": expected one YAML document, got a second one (after '---')",
+                     documents[1].Mark()};
+  }
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  YamlBudget budget;
+  check_limits(root, path, 0, budget);
+  return root;
+}
+
+// `text` cut to a length a message can show.
+std::string abbreviated(const std::string& text) {
+  constexpr size_t kShown = 60;
+  if (text.size() <= kShown + 20) return text;
+  return fmt::format("{}... ({} characters)", text.substr(0, kShown), text.size());
+}
+
 double to_number(const YAML::Node& n, const std::string& expected) {
   if (!is_plain(n)) reject(expected, n);
   const auto v = parse_double(n.Scalar());
@@ -204,9 +293,16 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
+// [A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*, within limits::kScalarLength.
 bool valid_path(const std::string& path) {
-  static const std::regex kKeyPath(R"([A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*)");
-  return std::regex_match(path, kKeyPath);
+  const auto key_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  const std::vector<std::string> parts = split_path(path);
+  return path.size() <= limits::kScalarLength &&
+         std::all_of(parts.begin(), parts.end(), [&](const std::string& part) {
+           return !part.empty() && std::all_of(part.begin(), part.end(), key_char);
+         });
 }
 
 std::string join_path(const std::string& prefix, const std::string& key) {
@@ -343,14 +439,15 @@ class ConfigResolver {
   }
 
   void apply_yaml(const std::string& text, const std::string& file) {
+    const Origin origin = file_origin(file);
     YAML::Node root;
     try {
-      root = YAML::Load(text);
+      root = load_document(text, "(root)");
     } catch (const YAML::Exception& e) {
-      errors_.push_back(fmt::format("{}: invalid YAML: {}", file_origin(file).at(e.mark), e.msg));
-      return;
+      return errors_.push_back(fmt::format("{}: invalid YAML: {}", origin.at(e.mark), e.msg));
+    } catch (const ValueError& e) {
+      return errors_.push_back(fmt::format("{}: {}", origin.at(e.mark), e.message));
     }
-    const Origin origin = file_origin(file);
     if (root.IsNull()) return;  // an empty file: all defaults
     if (!root.IsMap())
       return error(origin.at(root.Mark()), "(root)", "expected a map, got " + describe(root));
@@ -358,18 +455,25 @@ class ConfigResolver {
   }
 
   void apply_override(const std::string& text) {
-    const Origin origin{fmt::format("override '{}'", text), false};
+    const Origin origin{fmt::format("override '{}'", abbreviated(text)), false};
     const size_t eq = text.find('=');
     if (eq == std::string::npos || eq == 0) {
       return errors_.push_back(origin.label + ": expected KEY=VALUE, got " +
                                (eq == 0 ? "an empty key" : "no '='"));
     }
     const std::string key = text.substr(0, eq), value_text = text.substr(eq + 1);
+    if (key.size() > limits::kScalarLength) {
+      return error(origin.label, abbreviated(key),
+                   fmt::format("expected a key of at most {} characters, got {}",
+                               limits::kScalarLength, key.size()));
+    }
     YAML::Node value;
     try {
-      value = value_text.empty() ? YAML::Node(std::string()) : YAML::Load(value_text);
+      value = value_text.empty() ? YAML::Node(std::string()) : load_document(value_text, key);
     } catch (const YAML::Exception& e) {
       return error(origin.label, key, "expected a YAML value, got invalid YAML: " + e.msg);
+    } catch (const ValueError& e) {
+      return errors_.push_back(origin.label + ": " + e.message);
     }
     if (key[0] == '+') return add_key(key.substr(1), value, origin.label);
     assign(key, YAML::Mark::null_mark(), value, origin);
@@ -525,7 +629,7 @@ Config Config::parse(const ConfigSchema& schema, const std::string& yaml, const 
 
 Config Config::load(const ConfigSchema& schema, const std::string& path,
                     const std::vector<std::string>& overrides) {
-  return parse(schema, read_text(path), path, overrides);
+  return parse(schema, read_text(path, limits::kConfigBytes), path, overrides);
 }
 
 Config Config::defaults(const ConfigSchema& schema, const std::vector<std::string>& overrides) {

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -86,17 +87,30 @@ std::string fnv1a_hex(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-std::string read_text(const std::string& path) {
+std::string read_text(const std::string& path, uint64_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   check(in.good(), "{}: cannot open: {}", path,
         fs::exists(path) ? std::strerror(errno) : "no such file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // An ifstream opens a directory and reads it as empty.
+  check(!fs::is_directory(path), "{}: is a directory, expected a file", path);
+  std::error_code error;
+  const uintmax_t size = fs::file_size(path, error);
+  check(error || size <= max_bytes, "{}: {} bytes, more than the {} this file may have", path, size,
+        max_bytes);
+  std::string text;
+  for (std::array<char, 65536> buffer{};
+       in.read(buffer.data(), buffer.size()) || in.gcount() > 0;) {
+    text.append(buffer.data(), static_cast<size_t>(in.gcount()));
+    // A pipe or device has no size up front.
+    check(text.size() <= max_bytes, "{}: more than the {} bytes this file may have", path,
+          max_bytes);
+  }
+  check(!in.bad(), "{}: read failed: {}", path, std::strerror(errno));
+  return text;
 }
 
-std::vector<uint8_t> read_bytes(const std::string& path) {
-  const std::string text = read_text(path);
+std::vector<uint8_t> read_bytes(const std::string& path, uint64_t max_bytes) {
+  const std::string text = read_text(path, max_bytes);
   return {text.begin(), text.end()};
 }
 

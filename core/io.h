@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/limits.h"
+
 namespace sixpack::core {
 
 // Calls write(stream) on a temp file, then atomically replaces `path`. Creates parent folders.
@@ -21,8 +23,9 @@ std::vector<double> parse_numbers(const std::string& text, const std::string& wh
 // FNV-1a 64 of `text` as 16 hex digits: a stable fingerprint of settings written as text.
 std::string fnv1a_hex(const std::string& text);
 
-// Reads a whole file; a missing or unreadable file is an Error naming it.
-std::string read_text(const std::string& path);
-std::vector<uint8_t> read_bytes(const std::string& path);
+// Reads a whole file; a missing or unreadable file, a directory, or one of more than `max_bytes`
+// is an Error naming it.
+std::string read_text(const std::string& path, uint64_t max_bytes = limits::kFileBytes);
+std::vector<uint8_t> read_bytes(const std::string& path, uint64_t max_bytes = limits::kFileBytes);
 
 }  // namespace sixpack::core

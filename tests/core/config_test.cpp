@@ -1,5 +1,8 @@
 #include "core/config.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -174,6 +177,58 @@ TEST(ConfigTest, OverrideErrors) {
             "override it)");
   EXPECT_EQ(parse_error("", {"+a b=1"}),
             "override '+a b=1': +a b: expected a dotted key of [A-Za-z0-9_-], got 'a b'");
+}
+
+// A flow list of a few hundred characters whose aliases expand to 10^levels scalars.
+std::string alias_bomb(int levels) {
+  std::string text = "[&l0 [x, x, x, x, x, x, x, x, x, x]";
+  for (int i = 1; i < levels; ++i) {
+    const std::string alias = fmt::format("*l{}", i - 1);
+    text += fmt::format(", &l{} [{}]", i, fmt::join(std::vector<std::string>(10, alias), ", "));
+  }
+  return text + "]";
+}
+
+// Hostile input: long scalars (std::regex once overflowed the stack on them), alias bombs, deep
+// nesting and a second document are each one error naming where, never a crash or a hang.
+TEST(ConfigTest, LimitsNameTheKeyAndPosition) {
+  const std::string long_number(50000, '1');
+  EXPECT_EQ(parse_error("seed: " + long_number + "\n"),
+            "a.yaml:1:7: seed: expected a scalar of at most 4096 characters, got 50000");
+  EXPECT_THAT(parse_error("", {"seed=" + long_number}),
+              ::testing::HasSubstr("... (50005 characters)': seed: expected a scalar of at most "
+                                   "4096 characters, got 50000"));
+  EXPECT_THAT(parse_error("", {std::string(60000, 'a') + "=1"}),
+              ::testing::HasSubstr("expected a key of at most 4096 characters, got 60000"));
+  EXPECT_THAT(parse_error("+bomb: " + alias_bomb(6) + "\n"), ::testing::HasSubstr("a.yaml:1:"));
+  EXPECT_THAT(
+      parse_error("+bomb: " + alias_bomb(6) + "\n"),
+      ::testing::HasSubstr("+bomb: expected at most 100000 YAML nodes with aliases expanded"));
+  EXPECT_THAT(
+      parse_error("", {"+x=" + alias_bomb(6)}),
+      ::testing::HasSubstr("': +x: expected at most 100000 YAML nodes with aliases expanded"));
+  EXPECT_EQ(parse_error("seed: " + std::string(40, '[') + std::string(40, ']') + "\n"),
+            "a.yaml:1:39: seed: expected maps and lists nested at most 32 deep, got deeper");
+  EXPECT_EQ(parse_error("seed: 1\n---\nseed: 2\n"),
+            "a.yaml:3:1: (root): expected one YAML document, got a second one (after '---')");
+}
+
+TEST(ConfigTest, NumbersAreMatchedWithoutRegexes) {
+  const Config c = parse("", {"train.lr=.5e-1", "seed=+12", "model.weights=[1., -.5, 2E+2]"});
+  EXPECT_EQ(c.get_double("train.lr"), 0.05);
+  EXPECT_EQ(c.get_int("seed"), 12);
+  EXPECT_EQ(c.get_double_list("model.weights"), (std::vector<double>{1, -0.5, 200}));
+  for (const char* bad : {".", "1e", "e1", "+-1", "1.2.3", "--1", "1e+", ".e1"}) {
+    EXPECT_THAT(parse_error("", {std::string("train.lr=") + bad}),
+                ::testing::HasSubstr("expected a number"))
+        << bad;
+  }
+}
+
+TEST(ConfigTest, DirectoryIsNotAConfigFile) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  EXPECT_EQ(error_of([&] { Config::load(test_schema(), dir); }),
+            dir + ": is a directory, expected a file");
 }
 
 TEST(ConfigTest, AddedKeys) {
