@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/finite.h"
 #include "core/io.h"
+#include "core/limits.h"
 
 namespace sixpack::core {
 
@@ -22,9 +25,17 @@ Intrinsics load_intrinsics(const std::string& path) {
     v.insert(v.end(), numbers.begin(), numbers.end());
   }
   check(v.size() == 6, "{}: expected 6 numbers 'fx fy cx cy width height', got {}", path, v.size());
-  Intrinsics k{v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5])};
-  check(k.fx > 0 && k.fy > 0 && k.width > 0 && k.height > 0,
-        "{}: focal lengths and image size must be positive", path);
+  static constexpr const char* kNames[] = {"fx", "fy", "cx", "cy", "width", "height"};
+  for (size_t i = 0; i < v.size(); ++i) check_finite(v[i], fmt::format("{}: {}", path, kNames[i]));
+  const auto side = [&](double x, const char* name) {
+    check(x == std::floor(x) && x >= 1 && x <= limits::kImageSide,
+          "{}: {} must be a whole number of pixels in [1, {}], got {}", path, name,
+          limits::kImageSide, x);
+    return static_cast<int>(x);
+  };
+  const Intrinsics k{v[0], v[1], v[2], v[3], side(v[4], "width"), side(v[5], "height")};
+  check(k.fx > 0 && k.fy > 0, "{}: focal lengths must be positive, got {} and {}", path, k.fx,
+        k.fy);
   return k;
 }
 

@@ -7,9 +7,13 @@
 #include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <span>
 
 #include "core/errors.h"
+#include "core/finite.h"
 #include "core/io.h"
+#include "core/json.h"
+#include "core/limits.h"
 
 namespace sixpack::core {
 
@@ -49,7 +53,7 @@ void add_entry(std::map<std::string, Entry>& entries, const std::string& name, c
 uint64_t unsigned_field(const json& v, const std::string& source, const std::string& name,
                         const char* what) {
   check(v.is_number_unsigned(), "{}: tensor '{}': {} must be a non-negative integer, got {}",
-        source, name, what, v.dump());
+        source, name, what, v.is_primitive() ? v.dump() : std::string("an ") + v.type_name());
   return v.get<uint64_t>();
 }
 
@@ -71,6 +75,8 @@ Tensor<T> tensor_from(const uint8_t* bytes, const std::vector<uint64_t>& dims,
         dims.size());
   Tensor<T> t(Shape(dims.begin(), dims.end()));
   std::memcpy(t.data(), bytes, static_cast<size_t>(t.numel()) * sizeof(T));
+  check_all_finite(std::span<const T>(t.data(), static_cast<size_t>(t.numel())),
+                   fmt::format("{}: tensor '{}'", source, name));
   return t;
 }
 
@@ -163,7 +169,11 @@ SafetensorsFile decode_safetensors(const std::vector<uint8_t>& bytes, const std:
   std::memcpy(&header_size, bytes.data(), 8);
   check(header_size <= bytes.size() - 8, "{}: header length {} exceeds the {} bytes after it",
         source, header_size, bytes.size() - 8);
+  check(header_size <= limits::kSafetensorsHeaderBytes,
+        "{}: header length {} exceeds the format's limit of {} bytes", source, header_size,
+        limits::kSafetensorsHeaderBytes);
   const auto* text = reinterpret_cast<const char*>(bytes.data() + 8);
+  check_json_depth({text, header_size}, fmt::format("{}: header", source));
   json header;
   try {
     header = json::parse(text, text + header_size);

@@ -6,9 +6,11 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/finite.h"
 #include "core/io.h"
 
 namespace sixpack::core {
@@ -93,13 +95,17 @@ Pose parse_pose(const std::string& text, const std::string& what) {
   const std::vector<double> v = parse_numbers(cleaned, fmt::format("{} \"{}\"", what, text));
   check(v.size() == 12 || v.size() == 16,
         "{}: a pose needs 12 numbers (R row-major | t) or 16 (4x4), got {}", what, v.size());
+  check_all_finite(std::span<const double>(v), fmt::format("{}: pose", what));
   Pose p;
   const size_t row = v.size() == 16 ? 4 : 3;
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) p.R(r, c) = v[v.size() == 16 ? r * row + c : r * 3 + c];
     p.t(r) = v.size() == 16 ? v[r * row + 3] : v[9 + r];
   }
-  for (double x : v) check(std::isfinite(x), "{}: pose has a non-finite value", what);
+  check(v.size() == 12 || (v[12] == 0 && v[13] == 0 && v[14] == 0 && v[15] == 1),
+        "{}: the bottom row of a 4x4 pose must be 0 0 0 1, got {} {} {} {}", what, v[v.size() - 4],
+        v[v.size() - 3], v[v.size() - 2], v[v.size() - 1]);
+  check_in_scene(p.t, fmt::format("{}: the translation", what));
   check_rotation(p.R, fmt::format("{}: pose rotation", what));
   p.R = nearest_rotation(p.R);
   return p;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 
@@ -148,6 +149,24 @@ TEST_F(Safetensors, GapsAndOverlapsAreErrors) {
   EXPECT_THAT(load_error(raw_file(with("4", "8"), 12)),
               HasSubstr("12 data bytes, but the tensors cover 8"));
   EXPECT_NO_THROW(decode_safetensors(raw_file(with("4", "8"), 8), "ok"));
+}
+
+TEST_F(Safetensors, NonFiniteValuesAreNamedByTensorAndElement) {
+  SafetensorsFile file;
+  file.f32.emplace("model.w", Tensor<float>({3}, {1, std::nanf(""), 3}));
+  EXPECT_THAT(load_error(encode_safetensors(file)),
+              HasSubstr("tensor 'model.w': element 1: expected a finite number, got nan"));
+  file.f32.clear();
+  file.f64.emplace("optim.m", Tensor<double>({2}, {1, -INFINITY}));
+  EXPECT_THAT(load_error(encode_safetensors(file)),
+              HasSubstr("tensor 'optim.m': element 1: expected a finite number, got -inf"));
+}
+
+TEST_F(Safetensors, DeeplyNestedHeaderIsRefusedBeforeParsing) {
+  const std::string deep = "{\"a\": {\"dtype\": \"F32\", \"shape\": " + std::string(100000, '[') +
+                           std::string(100000, ']') + "}}";
+  EXPECT_THAT(load_error(raw_file(deep, 0)),
+              HasSubstr("header: invalid JSON: nested deeper than 64 levels"));
 }
 
 TEST_F(Safetensors, NonJsonHeader) {

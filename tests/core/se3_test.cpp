@@ -1,7 +1,10 @@
-// core::interpolate: the endpoints, and a point part way along the geodesic.
+// core::interpolate: the endpoints, and a point part way along the geodesic; parse_pose refuses
+// what is not a pose.
 #include "core/se3.h"
 
 #include <gtest/gtest.h>
+
+#include "tests/testing/error_of.h"
 
 namespace sixpack::core {
 namespace {
@@ -44,6 +47,19 @@ TEST(WithoutTwistTest, DropsTheTurnAboutTheAxisOnly) {
   EXPECT_TRUE(without_twist(swing, axis).isApprox(swing, 1e-12));
   EXPECT_TRUE(without_twist(swing * twist, axis).isApprox(swing, 1e-12));
   EXPECT_TRUE(without_twist(Eigen::Matrix3d::Identity(), axis).isIdentity(1e-12));
+}
+
+TEST(ParsePoseTest, RefusesWhatIsNotAPoseADepthImageCouldShow) {
+  EXPECT_TRUE(
+      parse_pose("1 0 0 0 0 1 0 0 0 0 1 4 0 0 0 1", "--pose").t.isApprox(Eigen::Vector3d(0, 0, 4)));
+  EXPECT_EQ(
+      sixpack::testing::error_of([] { parse_pose("1 0 0 0 0 1 0 0 0 0 1 4 0 0 1 1", "--pose"); }),
+      "--pose: the bottom row of a 4x4 pose must be 0 0 0 1, got 0 0 1 1");
+  EXPECT_EQ(
+      sixpack::testing::error_of([] { parse_pose("1 0 0 0 1 0 0 0 1 | 0 0 1e30", "--pose"); }),
+      "--pose: the translation: (0, 0, 1e+30) m is beyond the 65.535 m a depth image can see");
+  EXPECT_EQ(sixpack::testing::error_of([] { parse_pose("1 0 0 0 1 0 0 0 1 | 0 inf 1", "--pose"); }),
+            "--pose: pose: element 10: expected a finite number, got inf");
 }
 
 }  // namespace

@@ -250,10 +250,11 @@ TEST_F(TrainerTest, NonFiniteLossStopsWithDiagnosticCheckpoint) {
   options.quiet = true;
   options.stop_after = 4;
   train(smoke(root, "diverge"), options);
-  // A weight gone NaN (as after a divergence) in the checkpoint the run resumes from.
+  // A weight grown to the float limit (as in a divergence) in the checkpoint the run resumes
+  // from: finite, so it loads, but the losses it gives overflow. A NaN weight would not load.
   const std::string checkpoint = latest_checkpoint(root + "/diverge");
   core::SafetensorsFile file = core::load_safetensors(checkpoint);
-  file.f32.at("model.keypoint.fc2.bias")[0] = std::numeric_limits<float>::quiet_NaN();
+  file.f32.at("model.keypoint.fc2.bias")[0] = std::numeric_limits<float>::max();
   core::save_safetensors(checkpoint, file);
   options.resume_dir = root + "/diverge";
   try {
