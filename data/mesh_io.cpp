@@ -13,9 +13,12 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <span>
 
 #include "core/errors.h"
+#include "core/finite.h"
 #include "data/deformation.h"
+#include "data/mesh_precheck.h"
 
 namespace sixpack::data {
 
@@ -202,6 +205,7 @@ const aiScene* import_scene(Assimp::Importer& importer, const std::string& path,
 
 core::Mesh load_mesh(const std::string& path, const LoadOptions& options) {
   core::check(fs::is_regular_file(path), "{}: no such mesh file", path);
+  precheck_mesh_file(path);
   Assimp::Importer importer;
   const aiScene& scene = *import_scene(importer, path, options.weld);
 
@@ -235,8 +239,8 @@ core::Mesh load_mesh(const std::string& path, const LoadOptions& options) {
 
   core::check(!mesh.triangles.empty(), "{}: the file holds no triangles", path);
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
-    core::check(mesh.positions[i].allFinite(), "{}: vertex {} is not finite ({}, {}, {})", path, i,
-                mesh.positions[i].x(), mesh.positions[i].y(), mesh.positions[i].z());
+    core::check_all_finite(std::span<const float>(mesh.positions[i].data(), 3),
+                           fmt::format("{}: vertex {}", path, i));
   }
   return mesh;
 }

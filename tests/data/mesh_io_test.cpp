@@ -1,5 +1,6 @@
 #include "data/mesh_io.h"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
@@ -10,6 +11,8 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/io.h"
+#include "tests/testing/temp_dir.h"
 
 namespace sixpack::data {
 namespace {
@@ -173,14 +176,60 @@ void expect_error_naming(const std::string& path, const std::string& detail) {
 TEST(MeshIo, ErrorsNameTheFile) {
   expect_error_naming(asset("does_not_exist.obj"), "no such mesh file");
   expect_error_naming(asset("no_faces.obj"), "no faces");  // assimp's validation
-  expect_error_naming(asset("nan_vertex.obj"), "not finite");
+  expect_error_naming(asset("nan_vertex.obj"), "vertex 1: element 0: expected a finite number");
+}
+
+// A file written into the test's temporary folder.
+class MeshFileTest : public sixpack::testing::TempDirTest {
+ protected:
+  std::string write(const std::string& name, const std::string& bytes) {
+    const std::string file = path(name);
+    core::write_text_atomic(file, bytes);
+    return file;
+  }
+};
+
+// assimp allocates what a header declares: such files must fail before it sees them, at once.
+TEST_F(MeshFileTest, HeadersDeclaringMoreThanTheFileHoldsAreRefused) {
+  const std::string ply_header =
+      "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n";
+  expect_error_naming(write("bomb.ply", fmt::format(fmt::runtime(ply_header), 1000000000)),
+                      "declares 1000000000 vertices, more than the 50000000 a mesh may have");
+  expect_error_naming(write("short.ply", fmt::format(fmt::runtime(ply_header), 1000) + "0 0 0\n"),
+                      "declares 1000 vertices and 0 faces, which take at least 6000 bytes");
+  expect_error_naming(write("binary.ply",
+                            "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty "
+                            "double x\nend_header\n" +
+                                std::string(799, '\0')),
+                      "at least 800 bytes, but it has");
+  expect_error_naming(write("bomb.off", "OFF\n# a comment\n100000 10 0\n0 0 0\n"),
+                      "declares 100000 vertices and 10 faces, which take at least 600020 bytes");
+  expect_error_naming(write("counts.off", "OFF 3 x 0\n"),
+                      "the face count 'x' is not a whole number");
+  std::string stl(80, '\0');
+  stl += std::string("\xff\xff\xff\x0f", 4);
+  expect_error_naming(write("bomb.stl", stl), "declares 268435455 faces, more than the 100000000");
+  stl.replace(80, 4, std::string("\x02\0\0\0", 4));
+  expect_error_naming(write("short.stl", stl + std::string(50, '\0')),
+                      "declares 0 vertices and 2 faces, which take at least 100 bytes");
+}
+
+TEST_F(MeshFileTest, ObjNamingAMissingMtlIsAnError) {
+  expect_error_naming(
+      write("a.obj", "# no colours\nmtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+      "a.obj:2: its material file 'gone.mtl' is missing");
+  write("my colours.mtl", "newmtl m\nKd 1 0 0\n");
+  const core::Mesh mesh = load_mesh(
+      write("b.obj", "mtllib my colours.mtl\nusemtl m\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
+  EXPECT_EQ(mesh.colors.front(), Eigen::Vector3f(1, 0, 0));
 }
 
 TEST(MeshIo, AssimpFailureCarriesItsMessage) {
   const fs::path bad = fs::temp_directory_path() / "sixpack_mesh_io_bad.ply";
   {
     std::ofstream out(bad);
-    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n";
+    out << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n3\n";
   }
   expect_error_naming(bad.string(), "assimp");
   fs::remove(bad);
