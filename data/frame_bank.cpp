@@ -15,6 +15,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/json.h"
 #include "data/binary_io.h"
 #include "data/categories.h"
 #include "data/sampling_rng.h"
@@ -254,12 +255,8 @@ void claim_folder(const std::string& dir, const nlohmann::json& meta) {
     core::write_text_atomic(path, meta.dump(2) + "\n");
     return;
   }
-  nlohmann::json old;
-  try {
-    old = nlohmann::json::parse(core::read_text(path));
-  } catch (const nlohmann::json::exception& e) {
-    core::fail("{}: not a bank's bank.json ({})", path, e.what());
-  }
+  const nlohmann::json old = core::read_json(path);
+  core::check(old.is_object(), "{}: not a bank's bank.json (not a JSON object)", path);
   core::check(old.value("hash", "") == meta["hash"].get<std::string>(),
               "{}: the bank there was made with other settings (hash {}, these settings hash to "
               "{}); pick another --out",
@@ -492,7 +489,7 @@ FrameBank::FrameBank(const std::string& dir) : dir_(dir) {
               dir, dir);
   std::vector<std::pair<std::string, std::string>> listed;
   try {
-    const nlohmann::json meta = nlohmann::json::parse(core::read_text(path));
+    const nlohmann::json meta = core::read_json(path);
     core::check(meta.at("format").get<std::string>() == kBankFormat,
                 "{}: unknown format '{}' (this build reads {})", path,
                 meta.at("format").get<std::string>(), kBankFormat);

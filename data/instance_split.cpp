@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/json.h"
 #include "data/mesh_io.h"
 #include "data/shape_generator.h"
 
@@ -140,7 +141,8 @@ InstanceRecord parse_record(const nlohmann::json& j, const fs::path& folder) {
 }  // namespace
 
 InstanceManifest read_manifest(const std::string& path) {
-  const std::string text = core::read_text(path);
+  const std::string text = core::read_text(path, core::limits::kJsonBytes);
+  core::check_json_depth(text, path);
   const fs::path folder = fs::absolute(path).parent_path();
   InstanceManifest manifest;
   nlohmann::json json;

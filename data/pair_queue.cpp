@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/json.h"
 #include "data/binary_io.h"
 #include "data/categories.h"
 #include "data/frame_preparation.h"
@@ -202,7 +203,7 @@ DatasetReader::DatasetReader(const std::string& dir) : dir_(dir) {
   const std::string meta_path = (fs::path(dir) / "dataset.json").string();
   nlohmann::json meta;
   try {
-    meta = nlohmann::json::parse(core::read_text(meta_path));
+    meta = core::read_json(meta_path);
     core::check(meta.at("format").get<std::string>() == "sixpack-pairs-1",
                 "{}: unknown format '{}'", meta_path, meta.at("format").get<std::string>());
     count_ = meta.at("count").get<int64_t>();

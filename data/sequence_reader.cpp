@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -15,8 +16,11 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/finite.h"
 #include "core/io.h"
+#include "core/json.h"
 #include "data/categories.h"
+#include "data/limits.h"
 #include "render/frame_io.h"
 
 namespace sixpack::data {
@@ -102,14 +106,6 @@ std::vector<InstanceInfo> parse_meta(const std::string& path) {
   return out;
 }
 
-json parse_json(const std::string& path) {
-  try {
-    return json::parse(core::read_text(path));
-  } catch (const json::exception& e) {
-    core::fail("{}: invalid JSON: {}", path, e.what());
-  }
-}
-
 std::vector<double> numbers(const json& value, size_t count, const std::string& where) {
   core::check(value.is_array() && value.size() == count, "{}: expected an array of {} numbers",
               where, count);
@@ -137,16 +133,18 @@ InstanceAnnotation parse_annotation(const json& entry, const std::string& where)
                   matrix.topLeftCorner<3, 3>().determinant() > 0,
               "{} 'pose': not a rigid transform", here);
   a.pose = core::Pose::from_matrix(matrix);
+  core::check_in_scene(a.pose.t, here + " 'pose' translation");
   const std::vector<double> e = numbers(entry.value("extents", json()), 3, here + " 'extents'");
   a.extents = Eigen::Vector3d(e[0], e[1], e[2]);
   core::check(a.extents.minCoeff() > 0, "{} 'extents': must be positive", here);
+  core::check_in_scene(a.extents, here + " 'extents'");
   return a;
 }
 
 // Annotations of one frame in the order of `instances`; every instance exactly once.
 std::vector<InstanceAnnotation> parse_pose_json(const std::string& path,
                                                 const std::vector<InstanceInfo>& instances) {
-  const json root = parse_json(path);
+  const json root = core::read_json(path);
   core::check(root.is_object() && root.contains("instances") && root["instances"].is_array(),
               "{}: expected an object with an 'instances' array", path);
   std::map<int, InstanceAnnotation> by_id;
@@ -177,7 +175,14 @@ int count_frames(const std::string& dir, std::span<const char* const> suffixes) 
     const std::string name = entry.path().filename().string();
     if (!std::regex_match(name, m, kName)) continue;
     const auto wanted = [&](const char* suffix) { return m.str(2) == suffix; };
-    if (std::any_of(suffixes.begin(), suffixes.end(), wanted)) files[std::stoi(m[1])].insert(m[2]);
+    if (!std::any_of(suffixes.begin(), suffixes.end(), wanted)) continue;
+    const std::string number = m.str(1);
+    int index = 0;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), index);
+    core::check(error == std::errc() && index < limits::kSequenceFrames,
+                "{}: frame number {} is beyond the {} frames a sequence may have",
+                entry.path().string(), number, limits::kSequenceFrames);
+    files[index].insert(m[2]);
   }
   core::check(!files.empty(), "{}: no frames (expected 0000_{}, ...)", dir, suffixes.front());
   const int n = files.rbegin()->first + 1;
@@ -211,6 +216,41 @@ bool same_instances(const std::vector<InstanceInfo>& a, const std::vector<Instan
     return s;
   };
   return key(a) == key(b);
+}
+
+// Reads scene.json at `path`: returns its fps (else `fps`) and sets the mesh paths of `instances`,
+// relative to the scene folder `dir`.
+double read_scene_json(const std::string& path, const std::string& dir, double fps,
+                       std::vector<InstanceInfo>& instances) {
+  const json scene = core::read_json(path);
+  core::check(scene.is_object(), "{}: expected an object with 'fps' and 'instances', got {}", path,
+              scene.type_name());
+  if (scene.contains("fps")) {
+    const json& given = scene["fps"];
+    fps = given.is_number() ? given.get<double>() : 0.0;
+    core::check(std::isfinite(fps) && fps > 0, "{}: 'fps': expected a positive number, got {}",
+                path, given.is_primitive() ? given.dump() : given.type_name());
+  }
+  const json entries = scene.value("instances", json::array());
+  core::check(entries.is_array(), "{}: 'instances': expected an array, got {}", path,
+              entries.type_name());
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const json& entry = entries[i];
+    const std::string where = fmt::format("{}: instances[{}]", path, i);
+    core::check(entry.is_object() && entry.contains("instance_id") &&
+                    entry["instance_id"].is_number_integer() && entry.contains("mesh") &&
+                    entry["mesh"].is_string(),
+                "{}: expected an object with an integer 'instance_id' and a string 'mesh'", where);
+    const int id = entry["instance_id"].get<int>();
+    const auto it = std::find_if(instances.begin(), instances.end(),
+                                 [id](const InstanceInfo& info) { return info.instance_id == id; });
+    core::check(it != instances.end(), "{}: instance {} is not in the meta files", where, id);
+    const fs::path mesh = fs::path(dir) / entry["mesh"].get<std::string>();
+    core::check(fs::is_regular_file(mesh), "{}: mesh of instance {} not found: {}", where, id,
+                mesh.string());
+    it->mesh_path = fs::absolute(mesh).lexically_normal().string();
+  }
+  return fps;
 }
 
 }  // namespace
@@ -256,21 +296,7 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
   }
 
   const fs::path scene_json = fs::path(dir) / "scene.json";
-  if (!fs::exists(scene_json)) return;
-  const json scene = parse_json(scene_json.string());
-  fps_ = scene.value("fps", fps_);
-  core::check(fps_ > 0, "{}: 'fps' must be positive", scene_json.string());
-  for (const auto& entry : scene.value("instances", json::array())) {
-    const int id = entry.value("instance_id", -1);
-    const auto it = std::find_if(instances_.begin(), instances_.end(),
-                                 [id](const InstanceInfo& i) { return i.instance_id == id; });
-    core::check(it != instances_.end(), "{}: instance {} is not in the meta files",
-                scene_json.string(), id);
-    const fs::path mesh = fs::path(dir) / entry.value("mesh", std::string());
-    core::check(fs::is_regular_file(mesh), "{}: mesh of instance {} not found: {}",
-                scene_json.string(), id, mesh.string());
-    it->mesh_path = fs::absolute(mesh).lexically_normal().string();
-  }
+  if (fs::exists(scene_json)) fps_ = read_scene_json(scene_json.string(), dir, fps_, instances_);
 }
 
 const std::vector<InstanceAnnotation>& SequenceReader::annotations(int index) const {

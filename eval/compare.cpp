@@ -10,6 +10,7 @@
 
 #include "core/errors.h"
 #include "core/io.h"
+#include "core/json.h"
 
 namespace sixpack::eval {
 namespace {
@@ -37,7 +38,9 @@ std::string report_path(const std::string& path) {
 // track's frames; the count is recovered exactly by rounding.
 Report read_report(const std::string& given, const std::string& method) {
   Report r{report_path(given), {}, {}};
-  const auto j = nlohmann::json::parse(core::read_text(r.path), nullptr, false);
+  const std::string text = core::read_text(r.path, core::limits::kJsonBytes);
+  core::check_json_depth(text, r.path);
+  const auto j = nlohmann::json::parse(text, nullptr, false);
   core::check(!j.is_discarded(), "{}: not valid JSON", r.path);
   try {
     r.categories = j.at("categories").get<std::vector<std::string>>();

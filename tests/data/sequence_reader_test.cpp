@@ -147,6 +147,24 @@ TEST_F(SequenceReaderTest, BadPoseJsonIsNamed) {
   EXPECT_THAT(open_error(), AllOf(HasSubstr("0001_pose.json"), HasSubstr("rigid")));
 }
 
+TEST_F(SequenceReaderTest, PosesAndBoxesADepthImageCannotShowAreRefused) {
+  const std::string pose = dir + "/0001_pose.json";
+  InstanceAnnotation far = annotations[1][1];
+  far.pose.t.z() = 1e30;
+  core::write_text_atomic(pose, format_pose_json({annotations[1][0], far}));
+  EXPECT_THAT(open_error(), HasSubstr("0001_pose.json instance 2 'pose' translation: ("));
+  InstanceAnnotation huge = annotations[1][1];
+  huge.extents.x() = 100;
+  core::write_text_atomic(pose, format_pose_json({annotations[1][0], huge}));
+  EXPECT_THAT(open_error(), HasSubstr("0001_pose.json instance 2 'extents': (100, 0.2"));
+}
+
+TEST_F(SequenceReaderTest, StrayFrameNumberBeyondTheLimitIsNamed) {
+  fs::copy_file(dir + "/0000_color.png", dir + "/99999999999_color.png");
+  EXPECT_THAT(open_error(), HasSubstr("99999999999_color.png: frame number 99999999999 is beyond "
+                                      "the 100000 frames a sequence may have"));
+}
+
 TEST_F(SequenceReaderTest, NocsBackgroundMaskValueBecomesZero) {
   cv::Mat mask = frames[0].mask.clone();
   mask.setTo(255, mask == 0);
@@ -167,6 +185,17 @@ TEST_F(SequenceReaderTest, SceneJsonGivesFpsAndMeshPaths) {
   core::write_text_atomic(dir + "/scene.json",
                           R"({"instances": [{"instance_id": 2, "mesh": "meshes/none.obj"}]})");
   EXPECT_THAT(open_error(), AllOf(HasSubstr("scene.json"), HasSubstr("none.obj")));
+  for (const auto& [text, named] : std::vector<std::pair<std::string, std::string>>{
+           {"[1, 2]", "scene.json: expected an object with 'fps' and 'instances', got array"},
+           {R"({"fps": "fast"})", "scene.json: 'fps': expected a positive number, got \"fast\""},
+           {R"({"fps": -3})", "scene.json: 'fps': expected a positive number, got -3"},
+           {R"({"instances": 5})", "scene.json: 'instances': expected an array, got number"},
+           {R"({"instances": [{"instance_id": "2"}]})",
+            "scene.json: instances[0]: expected an object with an integer 'instance_id' and a "
+            "string 'mesh'"}}) {
+    core::write_text_atomic(dir + "/scene.json", text);
+    EXPECT_THAT(open_error(), HasSubstr(named)) << text;
+  }
 }
 
 TEST_F(SequenceReaderTest, RgbdRecordingNeedsOnlyColourAndDepth) {
