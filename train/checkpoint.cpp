@@ -1,8 +1,11 @@
 #include "train/checkpoint.h"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
-#include <regex>
+#include <optional>
+#include <string_view>
 
 #include "core/errors.h"
 #include "core/io.h"
@@ -15,6 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kModelPrefix = "model.";
 constexpr const char* kOptimPrefix = "optim.";
+// `latest` holds one short relative path.
+constexpr uint64_t kPointerBytes = 4096;
 
 core::SafetensorsFile weights_file(const RunState& state,
                                    const autograd::ParameterStore<float>& params,
@@ -30,14 +35,27 @@ core::SafetensorsFile weights_file(const RunState& state,
   return file;
 }
 
+// N of a whole non-negative number written as text, or nullopt.
+std::optional<int64_t> whole_number(std::string_view text) {
+  int64_t n = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (error != std::errc() || end != text.data() + text.size() || n < 0) return std::nullopt;
+  return n;
+}
+
+// N of a checkpoint's file name step_N.safetensors, or nullopt.
+std::optional<int64_t> checkpoint_step(std::string_view name) {
+  constexpr std::string_view kPrefix = "step_", kSuffix = ".safetensors";
+  if (!name.starts_with(kPrefix) || !name.ends_with(kSuffix)) return std::nullopt;
+  return whole_number(name.substr(kPrefix.size(), name.size() - kPrefix.size() - kSuffix.size()));
+}
+
 // step_N.safetensors files of the run, oldest first.
 std::vector<std::pair<int64_t, fs::path>> step_checkpoints(const std::string& run_dir) {
-  static const std::regex kStepFile(R"(step_(\d+)\.safetensors)");
   std::vector<std::pair<int64_t, fs::path>> found;
-  std::smatch m;
   for (const auto& entry : fs::directory_iterator(run_dir + "/checkpoints")) {
-    const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, m, kStepFile)) found.emplace_back(std::stoll(m[1]), entry.path());
+    if (const auto step = checkpoint_step(entry.path().filename().string()))
+      found.emplace_back(*step, entry.path());
   }
   std::sort(found.begin(), found.end());
   return found;
@@ -53,8 +71,16 @@ const std::string& metadata(const std::map<std::string, std::string>& metadata,
 
 void assign_weights(const core::SafetensorsFile& file, const std::string& path,
                     autograd::ParameterStore<float>& params) {
-  std::map<std::string, core::Tensor<float>> weights;
   const std::string prefix = kModelPrefix;
+  const auto check_f32 = [&](const auto& tensors, const char* dtype) {
+    for (const auto& [name, value] : tensors) {
+      core::check(name.rfind(prefix, 0) != 0, "{}: tensor '{}' is {}, but weights are F32", path,
+                  name, dtype);
+    }
+  };
+  check_f32(file.f64, "F64");
+  check_f32(file.i64, "I64");
+  std::map<std::string, core::Tensor<float>> weights;
   for (const auto& [name, value] : file.f32) {
     if (name.rfind(prefix, 0) == 0) weights[name.substr(prefix.size())] = value;
   }
@@ -92,8 +118,12 @@ std::string latest_checkpoint(const std::string& run_dir) {
   const std::string pointer = run_dir + "/latest";
   core::check(fs::exists(pointer), "{}: no checkpoint to resume from ({} is missing)", run_dir,
               pointer);
-  std::string name = core::read_text(pointer);
+  std::string name = core::read_text(pointer, kPointerBytes);
   name.erase(name.find_last_not_of(" \n\r\t") + 1);
+  const std::string_view folder = "checkpoints/";
+  core::check(name.starts_with(folder) &&
+                  checkpoint_step(std::string_view(name).substr(folder.size())).has_value(),
+              "{}: expected 'checkpoints/step_N.safetensors', got '{}'", pointer, name);
   return run_dir + "/" + name;
 }
 
@@ -122,9 +152,19 @@ RunState load_checkpoint(const std::string& path, const core::Config& config,
 }
 
 RunState run_state(const std::map<std::string, std::string>& metadata_of, const std::string& path) {
+  const std::string& step = metadata(metadata_of, "step", path);
+  const std::string& best = metadata(metadata_of, "best_validation", path);
   RunState state;
-  state.step = std::stoll(metadata(metadata_of, "step", path));
-  state.best_validation = std::stod(metadata(metadata_of, "best_validation", path));
+  const auto steps = whole_number(step);
+  core::check(steps.has_value(), "{}: __metadata__ 'step' is '{}', expected a whole number >= 0",
+              path, step);
+  state.step = *steps;
+  // Infinity is the score before the first validation.
+  const auto [end, error] =
+      std::from_chars(best.data(), best.data() + best.size(), state.best_validation);
+  core::check(error == std::errc() && end == best.data() + best.size() &&
+                  !std::isnan(state.best_validation),
+              "{}: __metadata__ 'best_validation' is '{}', expected a number", path, best);
   return state;
 }
 
