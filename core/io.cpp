@@ -3,8 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,17 +26,28 @@ void fsync_path(const fs::path& path, int flags) {
   ::fsync(fd);
   ::close(fd);
 }
-
-std::string temp_name(const fs::path& target) {
-  std::random_device rd;
-  return target.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
-}
 }  // namespace
+
+std::string temp_path(const std::string& target) {
+  std::random_device rd;
+  return target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
+}
+
+bool temp_name_pid(const std::string& name, int& pid) {
+  const size_t tmp = name.rfind(".tmp.");
+  if (tmp == std::string::npos) return false;
+  const char* begin = name.data() + tmp + 5;
+  const char* end = name.data() + name.size();
+  const auto [dot, error] = std::from_chars(begin, end, pid);
+  if (error != std::errc() || dot == begin || dot == end || *dot != '.' || dot + 1 == end)
+    return false;
+  return std::all_of(dot + 1, end, [](char c) { return c >= '0' && c <= '9'; });
+}
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const std::string tmp = temp_name(target);
+  const std::string tmp = temp_path(target.string());
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

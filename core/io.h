@@ -16,6 +16,11 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
 void write_text_atomic(const std::string& path, const std::string& text);
 void write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes);
 
+// A temporary name beside `target`, TARGET.tmp.PID.N, unique in the process: the writers' own.
+std::string temp_path(const std::string& target);
+// Whether the file name `name` has that form; its PID then.
+bool temp_name_pid(const std::string& name, int& pid);
+
 // The whitespace-separated numbers of `text`; a token that is not a number is an Error
 // "WHERE: 'token' is not a number".
 std::vector<double> parse_numbers(const std::string& text, const std::string& where);
