@@ -19,6 +19,7 @@
 #include "core/errors.h"
 #include "core/io.h"
 #include "core/progress.h"
+#include "core/run_dir.h"
 #include "core/svg_plot.h"
 #include "data/categories.h"
 #include "data/pair_queue.h"
@@ -134,15 +135,21 @@ std::string non_finite_term(const Terms& t) {
   return {};
 }
 
+// A line of metrics.jsonl as the trainer writes it (an object with an integer "step"), or null:
+// a torn last line after kill -9, or anything else in its place.
+nlohmann::json metrics_line(const std::string& line) {
+  const auto j = nlohmann::json::parse(line, nullptr, false);
+  const bool ours = j.is_object() && j.contains("step") && j["step"].is_number_integer();
+  return ours ? j : nlohmann::json();
+}
+
 void truncate_metrics(const std::string& path, int64_t last_step) {
   if (!fs::exists(path)) return;
   std::istringstream in(core::read_text(path));
   std::string kept, line;
   while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded() || !j.contains("step")) continue;  // a torn last line after kill -9
-    if (j["step"].get<int64_t>() <= last_step) kept += line + "\n";
+    const nlohmann::json j = metrics_line(line);
+    if (!j.is_null() && j["step"].get<int64_t>() <= last_step) kept += line + "\n";
   }
   core::write_text_atomic(path, kept);
 }
@@ -152,14 +159,11 @@ void write_loss_plot(const std::string& run_dir) {
   core::PlotSeries train{"train total", {}, {}}, val{"validation score", {}, {}};
   std::string line;
   while (std::getline(in, line)) {
-    const auto j = nlohmann::json::parse(line, nullptr, false);
-    if (j.is_discarded()) continue;
-    if (j.contains("total")) {
-      train.x.push_back(j["step"].get<double>());
-      train.y.push_back(j["total"].get<double>());
-    } else if (j.contains("val_score")) {
-      val.x.push_back(j["step"].get<double>());
-      val.y.push_back(j["val_score"].get<double>());
+    const nlohmann::json j = metrics_line(line);
+    for (auto [series, key] : {std::pair{&train, "total"}, std::pair{&val, "val_score"}}) {
+      if (j.is_null() || !j.contains(key) || !j[key].is_number()) continue;
+      series->x.push_back(j["step"].get<double>());
+      series->y.push_back(j[key].get<double>());
     }
   }
   core::PlotOptions options;
@@ -396,7 +400,30 @@ class PairSource {
   std::optional<data::DatasetReader> reader_;
 };
 
+// A fresh run needs a folder without one: neither a run to resume, nor one that stopped before
+// its first checkpoint, whose metrics.jsonl a new run would append to.
+void check_fresh(const std::string& run_dir) {
+  core::check(!fs::exists(run_dir + "/latest"),
+              "{}: a run already exists here; resume it with --resume {} or pick another "
+              "run.name",
+              run_dir, run_dir);
+  core::check(!fs::exists(run_dir + "/config.yaml"),
+              "{}: a run was started here but stopped before its first checkpoint, so it cannot "
+              "be resumed; remove the folder to start it again, or pick another run.name",
+              run_dir);
+}
+
 }  // namespace
+
+void check_resumable(const std::string& run_dir) {
+  core::check(fs::is_directory(run_dir), "{}: no run to resume (not a folder)", run_dir);
+  core::check(fs::exists(run_dir + "/config.yaml"), "{}: no run to resume (no config.yaml in it)",
+              run_dir);
+  core::check(fs::exists(run_dir + "/latest"),
+              "{}: the run stopped before its first checkpoint (no {}/latest), so there is "
+              "nothing to resume; remove the folder and start it again",
+              run_dir, run_dir);
+}
 
 std::vector<core::TrainingPair> validation_pairs(const core::Config& c) {
   return validation_pairs(c, open_bank(c));
@@ -420,20 +447,18 @@ core::Config load_run_config(const std::string& run_dir) {
 
 TrainResult train(const core::Config& config, const TrainOptions& options) {
   const auto wall_start = Clock::now();
-  const std::string run_dir = options.resume_dir.empty() ? config.get_string("run.root") + "/" +
-                                                               config.get_string("run.name")
-                                                         : options.resume_dir;
-  validate_schedule(config);
-  const auto bank = open_bank(config);  // before the run folder: a bad bank leaves nothing
   const bool resuming = !options.resume_dir.empty();
-  if (!resuming) {
-    core::check(!fs::exists(run_dir + "/latest"),
-                "{}: a run already exists here; resume it with --resume {} or pick another "
-                "run.name",
-                run_dir, run_dir);
-  }
-  fs::create_directories(run_dir + "/checkpoints");
-  config.save(run_dir + "/config.yaml");
+  const std::string run_dir = resuming
+                                  ? options.resume_dir
+                                  : core::run_directory(config.get_string("run.root"),
+                                                        config.get_string("run.name"), "run.name");
+  validate_schedule(config);
+  const auto check_folder = [&] { resuming ? check_resumable(run_dir) : check_fresh(run_dir); };
+  check_folder();                       // before the lock file: a refused run gains none
+  const auto bank = open_bank(config);  // before the run folder: a bad bank leaves nothing
+  // Everything below up to the first write can fail; the folder is left as it was if it does.
+  core::RunFolder folder(run_dir);
+  check_folder();  // again, now that no other process can change it
 
   const auto seed = static_cast<uint64_t>(config.get_int("seed"));
   Net net(net_config(config), seed);
@@ -441,10 +466,10 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
   const auto& names = net.parameters().names();
   Optimizer optimizer(config, params);
   RunState state;
+  const std::string checkpoint = resuming ? latest_checkpoint(run_dir) : "";
   if (resuming) {
-    state = load_checkpoint(latest_checkpoint(run_dir), config, net.parameters(),
+    state = load_checkpoint(checkpoint, config, net.parameters(),
                             [&](const auto& s) { optimizer.load_state(s, names); });
-    truncate_metrics(run_dir + "/metrics.jsonl", state.step);
   } else if (!config.get_string("model.init").empty()) {
     load_init(config, net);  // fresh optimiser state
   }
@@ -459,9 +484,22 @@ TrainResult train(const core::Config& config, const TrainOptions& options) {
   StepReplicas replicas(net_config(config), static_cast<int>(config.get_int("optim.replicas")),
                         seed);
 
+  core::check(state.step <= total_steps,
+              "{}: the checkpoint is at step {}, past schedule.steps ({}) of its own config",
+              checkpoint, state.step, total_steps);
+
   const std::vector<core::TrainingPair> val_pairs = validation_pairs(config, bank);
   PairSource pairs(config, bank, state.step * accumulate, (total_steps - state.step) * accumulate);
 
+  // The first writes: all checks have passed.
+  folder.keep();
+  core::remove_stale_temps(run_dir);
+  if (resuming) {
+    truncate_metrics(run_dir + "/metrics.jsonl", state.step);
+  } else {
+    fs::create_directories(run_dir + "/checkpoints");
+    config.save(run_dir + "/config.yaml");
+  }
   std::ofstream metrics(run_dir + "/metrics.jsonl", std::ios::app);
   core::check(metrics.good(), "{}/metrics.jsonl: cannot open for appending", run_dir);
   core::Progress progress("step", options.quiet, state.step);

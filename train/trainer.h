@@ -37,7 +37,15 @@ struct TrainOptions {
   int64_t stop_after = 0;
 };
 
+// The run folder is locked for the call (core::DirectoryLock): a second training of the same run
+// is an error naming it. Every check is made before the first write, so a run that fails to start
+// or to resume leaves its folder as it was (a new one is removed again). A folder whose run
+// stopped before its first checkpoint is refused, fresh or resumed; temporary files of killed
+// processes are removed.
 TrainResult train(const core::Config& config, const TrainOptions& options);
+
+// An Error naming `run_dir` unless it holds a run with a checkpoint to resume.
+void check_resumable(const std::string& run_dir);
 
 // The fixed validation set: schedule.val_pairs pairs of the held-out val instances, from their own
 // seed stream (schedule.val_seed); from the frame bank of data.bank when the config has one.
