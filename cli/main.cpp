@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -13,8 +14,11 @@
 #include "core/allocator.h"
 #include "core/camera.h"
 #include "core/errors.h"
+#include "core/finite.h"
 #include "core/io.h"
+#include "core/limits.h"
 #include "core/progress.h"
+#include "core/run_dir.h"
 #include "data/categories.h"
 #include "data/frame_bank.h"
 #include "data/mesh_io.h"
@@ -57,6 +61,29 @@ core::Config load_config(const core::ConfigSchema& schema, const std::string& pa
   }
 }
 
+// A number option in [lo, hi]; CLI::Range lets NaN through, as no comparison with it is true.
+CLI::Validator finite_range(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        double v = 0;
+        if (CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= lo && v <= hi) return {};
+        return fmt::format("expected a number in [{}, {}], got {}", lo, hi, text);
+      },
+      fmt::format("FLOAT in [{} - {}]", lo, hi));
+}
+
+// CLI11 gives the first positional to CONFIG, so in `train --resume R key=value` the override
+// would be read as a config file: a first positional with '=' that names no file is an override.
+void take_override(std::string& config_path, std::vector<std::string>& overrides,
+                   bool config_required) {
+  if (config_path.find('=') == std::string::npos || fs::exists(config_path)) return;
+  if (config_required)
+    throw ConfigError{
+        fmt::format("expected a config file first, got the override '{}'", config_path)};
+  overrides.insert(overrides.begin(), config_path);
+  config_path.clear();
+}
+
 // Progress as the callbacks of data/ and eval/ report it.
 struct ProgressBar {
   core::Progress progress;
@@ -68,6 +95,7 @@ struct ProgressBar {
 // (whose render worker needs the other core).
 int run_train(const std::string& path, const std::vector<std::string>& overrides,
               const std::string& resume, bool print_config, bool quiet, int threads) {
+  if (!resume.empty()) train::check_resumable(resume);
   const std::string config_path = resume.empty() || !path.empty() ? path : resume + "/config.yaml";
   const core::Config config = load_config(train::train_schema(), config_path, overrides);
   if (print_config) {
@@ -89,16 +117,23 @@ int run_train(const std::string& path, const std::vector<std::string>& overrides
   return 0;
 }
 
+// The report goes to run.root/run.name, locked for the evaluation, and is written beside it first:
+// an evaluation that fails leaves an earlier report there as it was.
 int run_eval(const std::string& path, const std::vector<std::string>& overrides) {
   const core::Config config = load_config(eval::eval_schema(), path, overrides);
-  const std::string out = config.get_string("run.root") + "/" + config.get_string("run.name");
-  fs::create_directories(out);
-  config.save(out + "/config.yaml");
+  const std::string out =
+      core::run_directory(config.get_string("run.root"), config.get_string("run.name"), "run.name");
+  core::RunFolder folder(out);
+  core::remove_stale_temps(out);
+  core::StagedOutput staged(out);
   ProgressBar bar("eval");
-  const eval::EvalResults results = eval::evaluate(config, out, std::ref(bar));
+  const eval::EvalResults results = eval::evaluate(config, staged.path(), std::ref(bar));
   eval::write_report(
-      results, out,
+      results, staged.path(),
       fmt::format("Config: `{}` (hash {}).", path.empty() ? "defaults" : path, config.hash()));
+  config.save(staged.path() + "/config.yaml");
+  staged.commit();
+  folder.keep();
   fmt::print("report: {}/report.md\nposes: {}/poses/\n", out, out);
   return 0;
 }
@@ -215,8 +250,10 @@ Eigen::Vector3d parse_extents(const std::string& text) {
   const std::vector<double> v = core::parse_numbers(text, where);
   core::check(v.size() == 3, "{}: the box needs 3 sides in metres (x y z), got {} numbers", where,
               v.size());
+  for (const double side : v) core::check_finite(side, where);
   Eigen::Vector3d e(v[0], v[1], v[2]);
-  core::check(e.allFinite() && e.minCoeff() > 0, "{}: the sides must be positive", where);
+  core::check(e.minCoeff() > 0, "{}: the sides must be positive", where);
+  core::check_in_scene(e, where);
   return e;
 }
 
@@ -267,6 +304,8 @@ std::string track_poses(const Reader& reader, const eval::LoadedModel& model,
 }
 
 int run_track(const TrackRequest& request, eval::TrackerOptions options) {
+  core::check(fs::is_directory(request.sequence), "{}: no such folder (--sequence)",
+              request.sequence);
   const eval::LoadedModel model = eval::load_model(request.weights);
   options.symmetric = data::category_by_name(model.category).symmetric;
   double seconds = 0;
@@ -411,7 +450,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   compare_cmd->add_option("--confidence", compare_options.level, "interval level")
-      ->check(CLI::Range(0.5, 0.999))
+      ->check(finite_range(0.5, 0.999))
       ->capture_default_str();
 
   eval::ScoreRequest score_request;
@@ -445,7 +484,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   score_cmd
       ->add_option("--confidence", score_request.intervals.level,
                    "interval level, as eval's report.confidence")
-      ->check(CLI::Range(0.5, 0.999))
+      ->check(finite_range(0.5, 0.999))
       ->capture_default_str();
   score_cmd->add_option("--seed", score_request.intervals.seed, "bootstrap seed, as eval's seed")
       ->capture_default_str();
@@ -482,18 +521,18 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   track_cmd
       ->add_option("--velocity-gain", track_options.velocity_gain,
                    "motion filter's velocity gain (1: the paper's constant velocity)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   track_cmd
       ->add_option("--keyframe-degrees", track_options.keyframe_degrees,
                    "view change renewing the reference keypoints (0: every frame)")
-      ->check(CLI::Range(0.0, 360.0))
+      ->check(finite_range(0.0, 360.0))
       ->capture_default_str();
   track_cmd
       ->add_option("--cube-turn", track_options.cube_turn,
                    "fraction of the turn from the reference keypoints' pose to the prediction that "
                    "the search cube's axes take (1: the paper; the benchmark's bottle: 0)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_range(0.0, 1.0))
       ->capture_default_str();
   track_cmd->add_flag("--stratified,!--random-points", track_options.stratified,
                       "systematic point sampling per frame (--random-points: simple random)");
@@ -545,7 +584,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
       ->add_option("--backdrop", render_request.backdrop,
                    "a wall this far along the camera's z behind the mesh, metres (0: none), to "
                    "see the sensor's shadows and flying pixels")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_range(0.0, core::limits::kSceneMetres));
 
   auto* data_cmd = app.add_subcommand("data", "make datasets");
   data_cmd->require_subcommand(1);
@@ -553,7 +592,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
   make_cmd->add_option("config", config_path, "training config")->required();
   make_cmd->add_option("overrides", overrides, "key=value overrides");
   make_cmd->add_option("--out", out, "dataset folder")->required();
-  make_cmd->add_option("--pairs", pairs, "number of pairs");
+  make_cmd->add_option("--pairs", pairs, "number of pairs")->check(CLI::PositiveNumber);
   auto* bank_cmd = data_cmd->add_subcommand(
       "bank", "render views of each train and val instance once (bank.*), to train from");
   bank_cmd->add_option("config", config_path, "training config")->required();
@@ -566,6 +605,7 @@ int main(int argc, char** argv) {  // NOLINT(bugprone-exception-escape)
 
   CLI11_PARSE(app, argc, argv);
   try {
+    take_override(config_path, overrides, *make_cmd || *bank_cmd);
     if (*train_cmd) {
       return run_train(config_path, overrides, resume, print_config, quiet, train_threads);
     }
