@@ -3,47 +3,23 @@
 // `score` scores pose files, its own or written by hand, against the scene's GT.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "core/io.h"
-#include "tests/testing/temp_dir.h"
+#include "tests/cli/cli_testing.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome run(const std::string& args) {
-  const std::string command = std::string(SIXPACK_EXE) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  Outcome o;
-  std::array<char, 4096> buffer{};
-  while (pipe && std::fgets(buffer.data(), buffer.size(), pipe)) o.output += buffer.data();
-  const int status = pipe ? ::pclose(pipe) : -1;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
-
-class CliTest : public sixpack::testing::TempDirTest {
- protected:
-  std::string write(const std::string& name, const std::string& text) {
-    std::string path = this->path(name);
-    sixpack::core::write_text_atomic(path, text);
-    return path;
-  }
-};
+using sixpack::testing::CliTest;
+using sixpack::testing::Outcome;
+using sixpack::testing::run;
+using sixpack::testing::TrackTest;
 
 TEST_F(CliTest, UnknownKeyExitsTwoNamingFileLineAndKey) {
   const std::string path =
@@ -128,44 +104,6 @@ TEST_F(CliTest, CompareTablesTwoReportsAndNamesABadOne) {
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find(bad + ": not valid JSON"), std::string::npos) << o.output;
 }
-
-// An RGB-D recording of the unit cube (tests/data/data/cube.obj) 4 m away, moving 1 cm a frame
-// in x, rendered by `sixpack render` at 160x120; `with_annotations` adds the NOCS layout's masks
-// (from the render), meta files naming it instance 1 of `category_id`, and its GT poses.
-class TrackTest : public CliTest {
- protected:
-  static constexpr int kFrames = 3;
-
-  void record(bool with_annotations, int category_id = 6) {
-    const std::string k =
-        write("rec/intrinsics.txt", "# fx fy cx cy width height\n150 150 80 60 160 120\n");
-    for (int i = 0; i < kFrames; ++i) {
-      const fs::path tmp = dir / fmt::format("render_{}", i);
-      const Outcome o = run(fmt::format(
-          "render --mesh tests/data/data/cube.obj --pose '1 0 0 0 1 0 0 0 1 | {} -0.5 3.5' "
-          "--intrinsics {} --out {}",
-          -0.5 + 0.01 * i, k, tmp.string()));
-      ASSERT_EQ(o.exit_code, 0) << o.output;
-      std::vector<std::string> kept = {"color.png", "depth.png"};
-      if (with_annotations) kept.emplace_back("mask.png");
-      for (const auto& suffix : kept)
-        fs::rename(tmp / ("0000_" + suffix), dir / "rec" / fmt::format("{:04d}_{}", i, suffix));
-      if (!with_annotations) continue;
-      write(fmt::format("rec/{:04d}_meta.txt", i), fmt::format("1 {} cube\n", category_id));
-      write(fmt::format("rec/{:04d}_pose.json", i),
-            fmt::format(R"({{"instances": [{{"instance_id": 1, "pose": [1, 0, 0, {}, 0, 1, 0, 0,
-            0, 0, 1, 4, 0, 0, 0, 1], "extents": [1, 1, 1]}}]}})",
-                        0.01 * i));
-    }
-  }
-
-  Outcome track(const std::string& more) {
-    return run("track --checkpoint models/pretrained/mug_cut --sequence " + path("rec") +
-               " --threads 1 " + more);
-  }
-
-  static constexpr const char* kStart = "--init-pose '1 0 0 0 1 0 0 0 1 | 0 0 4' --extents '1 1 1'";
-};
 
 TEST_F(TrackTest, RgbdRecordingTracksAsTheSameSceneInTheNocsLayout) {
   record(false);
