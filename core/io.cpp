@@ -3,7 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -23,17 +26,28 @@ void fsync_path(const fs::path& path, int flags) {
   ::fsync(fd);
   ::close(fd);
 }
-
-std::string temp_name(const fs::path& target) {
-  std::random_device rd;
-  return target.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
-}
 }  // namespace
+
+std::string temp_path(const std::string& target) {
+  std::random_device rd;
+  return target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(rd());
+}
+
+bool temp_name_pid(const std::string& name, int& pid) {
+  const size_t tmp = name.rfind(".tmp.");
+  if (tmp == std::string::npos) return false;
+  const char* begin = name.data() + tmp + 5;
+  const char* end = name.data() + name.size();
+  const auto [dot, error] = std::from_chars(begin, end, pid);
+  if (error != std::errc() || dot == begin || dot == end || *dot != '.' || dot + 1 == end)
+    return false;
+  return std::all_of(dot + 1, end, [](char c) { return c >= '0' && c <= '9'; });
+}
 
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const fs::path target(path);
   if (target.has_parent_path()) fs::create_directories(target.parent_path());
-  const std::string tmp = temp_name(target);
+  const std::string tmp = temp_path(target.string());
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -86,17 +100,30 @@ std::string fnv1a_hex(const std::string& text) {
   return fmt::format("{:016x}", h);
 }
 
-std::string read_text(const std::string& path) {
+std::string read_text(const std::string& path, uint64_t max_bytes) {
   std::ifstream in(path, std::ios::binary);
   check(in.good(), "{}: cannot open: {}", path,
         fs::exists(path) ? std::strerror(errno) : "no such file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // An ifstream opens a directory and reads it as empty.
+  check(!fs::is_directory(path), "{}: is a directory, expected a file", path);
+  std::error_code error;
+  const uintmax_t size = fs::file_size(path, error);
+  check(error || size <= max_bytes, "{}: {} bytes, more than the {} this file may have", path, size,
+        max_bytes);
+  std::string text;
+  for (std::array<char, 65536> buffer{};
+       in.read(buffer.data(), buffer.size()) || in.gcount() > 0;) {
+    text.append(buffer.data(), static_cast<size_t>(in.gcount()));
+    // A pipe or device has no size up front.
+    check(text.size() <= max_bytes, "{}: more than the {} bytes this file may have", path,
+          max_bytes);
+  }
+  check(!in.bad(), "{}: read failed: {}", path, std::strerror(errno));
+  return text;
 }
 
-std::vector<uint8_t> read_bytes(const std::string& path) {
-  const std::string text = read_text(path);
+std::vector<uint8_t> read_bytes(const std::string& path, uint64_t max_bytes) {
+  const std::string text = read_text(path, max_bytes);
   return {text.begin(), text.end()};
 }
 

@@ -10,6 +10,7 @@ run=${SIXPACK_DEMO_RUN:-demo}
 if [ -e "runs/$run/latest" ]; then
   "$sixpack" train --resume "runs/$run"  # finishes an interrupted run; a no-op on a finished one
 else
+  rm -rf "runs/$run"  # a run killed before its first checkpoint has nothing to resume
   "$sixpack" train configs/demo.yaml "run.name=$run"
 fi
 "$sixpack" eval configs/eval_demo.yaml "models.mug=runs/$run" "run.name=${run}_eval"
