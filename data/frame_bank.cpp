@@ -600,11 +600,11 @@ void swap_background(BankView& view, const BankView& source) {
   cv::resize(source.rgb, rgb, view.crop.size(), 0, 0, cv::INTER_LINEAR);
   cv::resize(source.depth, depth, view.crop.size(), 0, 0, cv::INTER_NEAREST);
   cv::resize(source.mask, source_mask, view.crop.size(), 0, 0, cv::INTER_NEAREST);
-  const cv::Mat object = view.mask == 1 & view.depth > 0;
+  const cv::Mat object = (view.mask == 1) & (view.depth > 0);
   // The source's own instance sits at its crop's centre, so pasted it would be a second instance
   // of the category on top of this one: only the source's background is taken.
-  const cv::Mat replaced = view.mask == 0 & source_mask == 0;
-  const cv::Mat readings = replaced & depth > 0;
+  const cv::Mat replaced = (view.mask == 0) & (source_mask == 0);
+  const cv::Mat readings = replaced & (depth > 0);
   if (cv::countNonZero(object) == 0 || cv::countNonZero(readings) == 0) return;
   const double shift = cv::mean(view.depth, object)[0] - cv::mean(depth, readings)[0];
   cv::Mat shifted;

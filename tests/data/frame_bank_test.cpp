@@ -247,20 +247,20 @@ TEST_F(FrameBankTest, BackgroundSwapTakesOnlyTheSourcesBackgroundAndMovesItToThe
   cv::Mat source_mask, expected_rgb;
   cv::resize(source.mask, source_mask, view.crop.size(), 0, 0, cv::INTER_NEAREST);
   cv::resize(source.rgb, expected_rgb, view.crop.size(), 0, 0, cv::INTER_LINEAR);
-  const cv::Mat kept = before.mask == 1 | source_mask == 1;
-  const cv::Mat replaced = before.mask == 0 & source_mask == 0;
+  const cv::Mat kept = (before.mask == 1) | (source_mask == 1);
+  const cv::Mat replaced = (before.mask == 0) & (source_mask == 0);
   ASSERT_GT(cv::countNonZero(replaced), 0);
-  ASSERT_GT(cv::countNonZero(before.mask == 0 & source_mask == 1), 0);
+  ASSERT_GT(cv::countNonZero((before.mask == 0) & (source_mask == 1)), 0);
   EXPECT_EQ(cv::norm(view.rgb, before.rgb, cv::NORM_INF, kept), 0);
   EXPECT_EQ(cv::norm(view.depth, before.depth, cv::NORM_INF, kept), 0);
   EXPECT_EQ(cv::norm(view.rgb, expected_rgb, cv::NORM_INF, replaced), 0);
-  const cv::Mat readings = replaced & view.depth > 0;
+  const cv::Mat readings = replaced & (view.depth > 0);
   EXPECT_NEAR(cv::mean(view.depth, readings)[0], 800, 1);
   cv::Mat source_depth;
   cv::resize(source.depth, source_depth, view.crop.size(), 0, 0, cv::INTER_NEAREST);
-  const cv::Mat holes = replaced & source_depth == 0;
+  const cv::Mat holes = replaced & (source_depth == 0);
   ASSERT_GT(cv::countNonZero(holes), 0);
-  EXPECT_EQ(cv::countNonZero(holes & view.depth > 0), 0);
+  EXPECT_EQ(cv::countNonZero(holes & (view.depth > 0)), 0);
 }
 
 Eigen::Vector3d line_of_sight(const core::Pose& camera_from_object) {
