@@ -1,9 +1,9 @@
 seed: 1  # master seed: instances, pairs, weights, order
 run:
-  name: "camera_bank_sl"  # run directory name under run.root
+  name: "mug_bank"  # run directory name under run.root
   root: "runs"  # folder holding run directories
 data:
-  category: "camera"  # category trained
+  category: "mug"  # category trained
   instances:
     train: 200  # procedural training instances
     val: 8  # held-out validation instances
@@ -11,7 +11,7 @@ data:
   manifest: ""  # instance manifest JSON (e.g. ShapeNet OBJs); empty: procedural instances
   instance_seed: 1  # master seed of the procedural instances
   dataset: ""  # pairs folder from `sixpack data make` (same config and seed); empty: render live
-  bank: "datasets/bank_camera_sl"  # frame bank from `sixpack data bank` to form pairs from (two views of one instance); empty: pairs rendered live
+  bank: "datasets/bank_mug_sl"  # frame bank from `sixpack data bank` to form pairs from (two views of one instance); empty: pairs rendered live
   workers: 1  # pair-rendering threads (0: render on the training thread)
   queue: 16  # pairs buffered ahead of the trainer
   image:
@@ -24,8 +24,9 @@ data:
     max_angle_deg: 18.0  # relative motion: Euler U(+-a) per axis
     max_translation: 0.05  # relative motion: U(+-t) per axis, m
   still_probability: 0.0  # share of still pairs: the same view twice, only the search cube placed anew (the keypoints must not follow the cube)
-  background_swap: 0.85  # bank pairs: share of frames whose background (colour and depth) is swapped for another view's, at the instance's mean depth (the released loader: 0.85)
-  prior_jitter: 0.05  # prior = GT + U(+-j) per axis, metres
+  background_swap: 0.0  # bank pairs: share of frames whose background (colour and depth) is swapped for another view's, at the instance's mean depth (the released loader: 0.85)
+  max_view_change_deg: 180.0  # bank pairs: the second view's line of sight at most this far from the first's, in the object's frame (180: any two views, as the released loader)
+  prior_jitter: 0.02  # prior = GT + U(+-j) per axis, metres
   prior_rotation_deg: 18.0  # prior turned by Euler U(+-a) per axis
   look_jitter: 0.04  # camera's look-at point: the target's centre + U(+-j) per axis, metres (larger: the target off the image centre and cut by its border, as in the sequences)
 bank:
