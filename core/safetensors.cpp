@@ -74,7 +74,8 @@ Tensor<T> tensor_from(const uint8_t* bytes, const std::vector<uint64_t>& dims,
   check(dims.size() <= 4, "{}: tensor '{}': rank {} is not supported (at most 4)", source, name,
         dims.size());
   Tensor<T> t(Shape(dims.begin(), dims.end()));
-  std::memcpy(t.data(), bytes, static_cast<size_t>(t.numel()) * sizeof(T));
+  // An empty tensor has no storage: memcpy from or to a null pointer is undefined even for 0 bytes.
+  if (t.numel() > 0) std::memcpy(t.data(), bytes, static_cast<size_t>(t.numel()) * sizeof(T));
   check_all_finite(std::span<const T>(t.data(), static_cast<size_t>(t.numel())),
                    fmt::format("{}: tensor '{}'", source, name));
   return t;
@@ -122,7 +123,7 @@ Span decode_entry(const std::string& name, const json& entry, const uint8_t* dat
     file.f64.emplace(name, tensor_from<double>(bytes, dims, source, name));
   } else {
     std::vector<int64_t> values(count);
-    std::memcpy(values.data(), bytes, count * sizeof(int64_t));
+    if (count > 0) std::memcpy(values.data(), bytes, count * sizeof(int64_t));
     file.i64.emplace(name, std::move(values));
   }
   return {begin, end, name};
