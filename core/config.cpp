@@ -1,6 +1,7 @@
 #include "core/config.h"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <unordered_map>
 
 #include "core/errors.h"
@@ -195,15 +197,62 @@ void check_limits(const YAML::Node& n, const std::string& path, int depth, YamlB
   }
 }
 
+// Where the first two documents of a YAML text start (their root node's position, or the
+// document's when it has none); the nodes are not built.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+
+  explicit DocumentStarts(const std::string& text) {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    // Never YAML::LoadAll: on a ',' after a top-level flow node or quoted scalar ("[1],", found
+    // by fuzz/config_fuzz) yaml-cpp 0.7 returns empty documents for ever, without consuming it.
+    while (marks.size() < 2 && parser.HandleNextDocument(*this)) {
+    }
+  }
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    marks.push_back(mark);
+    root_pending_ = true;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (root_pending_) marks.back() = mark;
+    root_pending_ = false;
+  }
+  bool root_pending_ = false;
+};
+
 // The one document of `text` (Null when empty), within the limits; `path` names it in errors.
 // Throws YAML::Exception for a syntax error and ValueError for a second document or a limit.
 YAML::Node load_document(const std::string& text, const std::string& path) {
-  const std::vector<YAML::Node> documents = YAML::LoadAll(text);
-  if (documents.size() > 1) {
-    throw ValueError{path + ": expected one YAML document, got a second one (after '---')",
-                     documents[1].Mark()};
+  const DocumentStarts starts(text);
+  if (starts.marks.size() > 1) {
+    throw ValueError{path +
+                         ": expected one YAML document, got more (after '---', or text after "
+                         "the first value)",
+                     starts.marks[1]};
   }
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  const YAML::Node root = YAML::Load(text);
   YamlBudget budget;
   check_limits(root, path, 0, budget);
   return root;

@@ -210,7 +210,12 @@ TEST(ConfigTest, LimitsNameTheKeyAndPosition) {
   EXPECT_EQ(parse_error("seed: " + std::string(40, '[') + std::string(40, ']') + "\n"),
             "a.yaml:1:39: seed: expected maps and lists nested at most 32 deep, got deeper");
   EXPECT_EQ(parse_error("seed: 1\n---\nseed: 2\n"),
-            "a.yaml:3:1: (root): expected one YAML document, got a second one (after '---')");
+            "a.yaml:3:1: (root): expected one YAML document, got more (after '---', or text "
+            "after the first value)");
+  // yaml-cpp's LoadAll never returns on these (fuzz/config_fuzz).
+  EXPECT_THAT(parse_error("{seed: 1},\n"), ::testing::HasSubstr("expected one YAML document"));
+  EXPECT_THAT(parse_error("", {"model.weights=[1, 2],"}),
+              ::testing::HasSubstr("expected one YAML document"));
 }
 
 TEST(ConfigTest, NumbersAreMatchedWithoutRegexes) {
