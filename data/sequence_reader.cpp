@@ -19,6 +19,7 @@
 #include "core/finite.h"
 #include "core/io.h"
 #include "core/json.h"
+#include "core/limits.h"
 #include "data/categories.h"
 #include "data/limits.h"
 #include "render/frame_io.h"
@@ -79,8 +80,10 @@ int parse_int(const std::string& token, const std::string& where) {
   return value;
 }
 
-std::vector<InstanceInfo> parse_meta(const std::string& path) {
-  std::istringstream lines(core::read_text(path));
+}  // namespace
+
+std::vector<InstanceInfo> parse_meta(const std::string& text, const std::string& path) {
+  std::istringstream lines(text);
   std::vector<InstanceInfo> out;
   std::string line;
   for (int line_no = 1; std::getline(lines, line); ++line_no) {
@@ -105,6 +108,8 @@ std::vector<InstanceInfo> parse_meta(const std::string& path) {
   core::check(!out.empty(), "{}: no instances listed", path);
   return out;
 }
+
+namespace {
 
 std::vector<double> numbers(const json& value, size_t count, const std::string& where) {
   core::check(value.is_array() && value.size() == count, "{}: expected an array of {} numbers",
@@ -141,10 +146,11 @@ InstanceAnnotation parse_annotation(const json& entry, const std::string& where)
   return a;
 }
 
-// Annotations of one frame in the order of `instances`; every instance exactly once.
-std::vector<InstanceAnnotation> parse_pose_json(const std::string& path,
+}  // namespace
+
+std::vector<InstanceAnnotation> parse_pose_json(const std::string& text, const std::string& path,
                                                 const std::vector<InstanceInfo>& instances) {
-  const json root = core::read_json(path);
+  const json root = core::parse_json(text, path);
   core::check(root.is_object() && root.contains("instances") && root["instances"].is_array(),
               "{}: expected an object with an 'instances' array", path);
   std::map<int, InstanceAnnotation> by_id;
@@ -164,6 +170,8 @@ std::vector<InstanceAnnotation> parse_pose_json(const std::string& path,
               path, by_id.size(), instances.size());
   return out;
 }
+
+namespace {
 
 // Frame count after checking that 0..N-1 each have every file of `suffixes`; N is one past the
 // highest-numbered frame with any of them, other files are ignored.
@@ -288,11 +296,13 @@ SequenceReader::SequenceReader(const std::string& dir) : dir_(dir) {
     check_rgbd_pngs(dir, i, intrinsics_);
     check_png(frame_path(dir, i, "mask.png"), 8, 0, "mask", intrinsics_);
     const std::string meta_path = frame_path(dir, i, "meta.txt");
-    std::vector<InstanceInfo> meta = parse_meta(meta_path);
+    std::vector<InstanceInfo> meta = parse_meta(core::read_text(meta_path), meta_path);
     if (i == 0) instances_ = meta;
     core::check(same_instances(meta, instances_), "{}: instances differ from those of frame 0 ({})",
                 meta_path, frame_path(dir, 0, "meta.txt"));
-    annotations_.push_back(parse_pose_json(frame_path(dir, i, "pose.json"), instances_));
+    const std::string pose_path = frame_path(dir, i, "pose.json");
+    annotations_.push_back(parse_pose_json(core::read_text(pose_path, core::limits::kJsonBytes),
+                                           pose_path, instances_));
   }
 
   const fs::path scene_json = fs::path(dir) / "scene.json";

@@ -51,6 +51,12 @@ std::string frame_path(const std::string& dir, int index, const std::string& suf
 std::string format_pose_json(const std::vector<InstanceAnnotation>& annotations);
 std::string format_meta(const std::vector<InstanceInfo>& instances);
 
+// The text parsers behind SequenceReader: a meta.txt's instances, and one pose.json's annotations
+// in the order of `instances` (each exactly once). `where` (the file) prefixes every error.
+std::vector<InstanceInfo> parse_meta(const std::string& text, const std::string& where);
+std::vector<InstanceAnnotation> parse_pose_json(const std::string& text, const std::string& where,
+                                                const std::vector<InstanceInfo>& instances);
+
 class SequenceReader {
  public:
   // Validates the whole folder up front (file set, PNG headers, meta lines, JSON, instance sets)
