@@ -24,6 +24,17 @@ add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 
 option(SIXPACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SIXPACK_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer targets in fuzz/ (clang only): every library gets coverage and sanitizer
+# instrumentation, so this belongs in a build folder of its own (scripts/fuzz.sh uses build-fuzz).
+option(SIXPACK_FUZZ "Build the libFuzzer targets in fuzz/" OFF)
+if(SIXPACK_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SIXPACK_FUZZ needs clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -69,6 +80,9 @@ add_subdirectory(data)
 add_subdirectory(train)
 add_subdirectory(eval)
 add_subdirectory(cli)
+if(SIXPACK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(SIXPACK_BUILD_TESTS)
   enable_testing()

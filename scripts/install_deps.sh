@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libopencv-dev libassimp-dev libsuitesparse-dev libosmesa6-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libopen3d-dev
+  clang libclang-rt-dev llvm  # scripts/fuzz.sh: libFuzzer, and llvm-symbolizer for its reports
 )
 missing=()
 for p in "${packages[@]}"; do

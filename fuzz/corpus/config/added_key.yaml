@@ -1,0 +1,2 @@
++note: hello
+seed: 3

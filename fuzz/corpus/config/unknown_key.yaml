@@ -1,0 +1,2 @@
+trian:
+  steps: 3

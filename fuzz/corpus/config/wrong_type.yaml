@@ -1,0 +1,3 @@
+train:
+  steps: 3.0
+  augment: yes please
