@@ -178,7 +178,7 @@ SafetensorsFile decode_safetensors(const std::vector<uint8_t>& bytes, const std:
   json header;
   try {
     header = json::parse(text, text + header_size);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number overflow
     fail("{}: header is not valid JSON: {}", source, e.what());
   }
   check(header.is_object(), "{}: header is not a JSON object", source);

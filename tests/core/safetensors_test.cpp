@@ -171,6 +171,8 @@ TEST_F(Safetensors, DeeplyNestedHeaderIsRefusedBeforeParsing) {
 
 TEST_F(Safetensors, NonJsonHeader) {
   EXPECT_THAT(load_error(raw_file("{\"a\": [1, 2", 0)), HasSubstr("header is not valid JSON"));
+  // nlohmann throws out_of_range, not parse_error, for a number too large for a double.
+  EXPECT_THAT(load_error(raw_file("{\"a\": 1e999}", 0)), HasSubstr("header is not valid JSON"));
   EXPECT_THAT(load_error(raw_file("[1, 2]", 0)), HasSubstr("header is not a JSON object"));
 }
 
