@@ -162,7 +162,7 @@ TEST_F(CliTest, ConfigMustBeOneYamlDocumentInAFile) {
   const std::string two = write("two.yaml", "seed: 3\n---\nseed: 4\n");
   o = run("train " + two + " --print-config");
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  EXPECT_THAT(o.output, HasSubstr(two + ":3:1: (root): expected one YAML document, got a second"));
+  EXPECT_THAT(o.output, HasSubstr(two + ":3:1: (root): expected one YAML document, got more"));
 }
 
 TEST_F(CliTest, EmptyRunNameWouldWriteIntoTheRootAndIsRefused) {
