@@ -32,7 +32,7 @@ int dead_pid() {
 
 TEST(RunDirectoryTest, NameMustBeAFolderUnderTheRoot) {
   EXPECT_EQ(run_directory("runs", "a", "run.name"), "runs/a");
-  EXPECT_EQ(run_directory("runs", "s17/train/a", "run.name"), "runs/s17/train/a");
+  EXPECT_EQ(run_directory("runs", "camera/train/a", "run.name"), "runs/camera/train/a");
   for (const char* bad : {"", ".", "..", "a/../b", "/tmp/a", "a/"}) {
     EXPECT_THAT(error_of([&] { run_directory("runs", bad, "run.name"); }),
                 HasSubstr(fmt::format("run.name: expected a folder name under runs (parts other "
