@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/text.h"
 #include "data/limits.h"
 
 namespace sixpack::data {
@@ -91,9 +92,7 @@ void precheck_ply(const std::string& path, uint64_t size) {
   std::vector<PlyElement> elements;
   std::string line;
   for (int number = 1; std::getline(lines, line); ++number) {
-    std::istringstream words(line);
-    std::vector<std::string> w;
-    for (std::string word; words >> word;) w.push_back(word);
+    const std::vector<std::string> w = core::split_words(line);
     const std::string where = fmt::format("{}:{}", path, number);
     if (w.size() >= 2 && w[0] == "format") ascii = w[1] == "ascii";
     if (w.size() >= 3 && w[0] == "element")

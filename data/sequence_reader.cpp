@@ -20,6 +20,7 @@
 #include "core/io.h"
 #include "core/json.h"
 #include "core/limits.h"
+#include "core/text.h"
 #include "data/categories.h"
 #include "data/limits.h"
 #include "render/frame_io.h"
@@ -87,9 +88,7 @@ std::vector<InstanceInfo> parse_meta(const std::string& text, const std::string&
   std::vector<InstanceInfo> out;
   std::string line;
   for (int line_no = 1; std::getline(lines, line); ++line_no) {
-    std::istringstream in(line);
-    std::vector<std::string> tokens;
-    for (std::string t; in >> t;) tokens.push_back(t);
+    const std::vector<std::string> tokens = core::split_words(line);
     if (tokens.empty()) continue;
     const std::string where = fmt::format("{}:{}", path, line_no);
     core::check(tokens.size() == 3,
